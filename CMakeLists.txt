@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(koopctl VERSION 0.1.0 DESCRIPTION "Data-driven control workbench for robot manipulators" LANGUAGES CXX)
+
+option(KOOPCTL_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(KOOPCTL_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+
+# Warnings live on an interface target so that every koopctl target gets the same set.
+add_library(koopctl_warnings INTERFACE)
+target_compile_options(koopctl_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+# The one library. Each module lists its own sources in src/<module>/sources.cmake.
+add_library(koopctl)
+add_library(koopctl::koopctl ALIAS koopctl)
+target_compile_features(koopctl PUBLIC cxx_std_20)
+target_include_directories(koopctl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(koopctl
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE Ceres::ceres NLopt::nlopt koopctl_warnings)
+set(KOOPCTL_MODULES core model fractional koopman sim control tune io report)
+foreach(module IN LISTS KOOPCTL_MODULES)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/sources.cmake)
+    include(src/${module}/sources.cmake)
+  endif()
+endforeach()
+
+add_executable(koopctl_cli src/cli/main.cpp)
+set_target_properties(koopctl_cli PROPERTIES OUTPUT_NAME koopctl)
+target_link_libraries(koopctl_cli PRIVATE koopctl::koopctl CLI11::CLI11 koopctl_warnings)
+
+if(KOOPCTL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# koopctl_add_test(<module> <sources...>): one test executable per module, mirroring src/.
+function(koopctl_add_test module)
+  add_executable(${module}_test ${ARGN})
+  target_link_libraries(${module}_test PRIVATE koopctl::koopctl GTest::gtest_main koopctl_warnings)
+  target_compile_definitions(${module}_test PRIVATE
+    KOOPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KOOPCTL_BINARY="$<TARGET_FILE:koopctl_cli>")
+  gtest_discover_tests(${module}_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(module IN LISTS KOOPCTL_MODULES ITEMS cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+if(KOOPCTL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

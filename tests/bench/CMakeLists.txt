@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+# Each tests/bench/<name>_bench.cpp is one Google Benchmark program; none is run by ctest.
+file(GLOB KOOPCTL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(source IN LISTS KOOPCTL_BENCH_SOURCES)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE koopctl::koopctl benchmark::benchmark_main koopctl_warnings)
+endforeach()

@@ -1,0 +1,1 @@
+koopctl_add_test(core ${CMAKE_CURRENT_SOURCE_DIR}/error_test.cpp)
