@@ -26,7 +26,7 @@ target_include_directories(koopctl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(koopctl
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE Ceres::ceres NLopt::nlopt koopctl_warnings)
-set(KOOPCTL_MODULES core model fractional koopman sim control tune io report)
+set(KOOPCTL_MODULES core model fractional koopman control sim report io tune app)
 foreach(module IN LISTS KOOPCTL_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/sources.cmake)
     include(src/${module}/sources.cmake)

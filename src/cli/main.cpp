@@ -1,1 +1,65 @@
-int main() { return 0; }
+// koopctl: parses the command line and calls the library's commands (koopctl/app/commands.hpp).
+// Exit status: 0 done; 2 bad usage or bad input (one line on stderr); 1 a run that could not
+// complete.
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "koopctl/app/commands.hpp"
+#include "koopctl/core/error.hpp"
+#include "koopctl/version.hpp"
+
+namespace {
+
+std::vector<std::string> SplitCommas(const std::string& text) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    if (!item.empty()) out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"koopctl: data-driven control of robot manipulators (PID, FOSMC, Koopman KFOSMC)"};
+  app.set_version_flag("--version", koopctl::kVersion);
+  app.require_subcommand(1);
+
+  koopctl::app::SimulateArgs simulate;
+  std::string controllers;
+  auto* sim = app.add_subcommand("simulate", "Simulate a problem's controllers; write report.json and trajectories");
+  sim->add_option("problem", simulate.problem, "Problem file (JSON)")->required();
+  sim->add_option("--controllers", controllers, "Comma-separated subset of controllers to run");
+  sim->add_option("--set", simulate.overrides, "Override a problem key: path=value (value as JSON)");
+  sim->add_option("--out", simulate.out, "Output folder")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (*sim) {
+      simulate.controllers = SplitCommas(controllers);
+      koopctl::app::Simulate(simulate);
+    }
+  } catch (const koopctl::InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const koopctl::RunError& e) {
+    std::cerr << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "koopctl: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,35 @@
+#pragma once
+// The koopctl commands as library functions: main() parses the command line and calls these, and
+// tests call them directly. Each validates all input before it writes anything, and writes its
+// outputs atomically (io::OutputSet). Bad input throws InputError (exit 2), a run that cannot
+// complete throws RunError (exit 1).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "koopctl/core/config.hpp"
+#include "koopctl/io/problem.hpp"
+
+namespace koopctl::app {
+
+struct SimulateArgs {
+  std::filesystem::path problem;
+  std::vector<std::string> controllers;  ///< subset by name; empty = all
+  std::vector<std::string> overrides;    ///< --set path=value
+  std::filesystem::path out;             ///< output folder
+};
+
+/// One closed-loop run of a problem's controller, with its metrics (the report's `runs` entry).
+struct RunOutcome {
+  Json summary;             ///< name, type, status, t_end, message, metrics, trajectory
+  std::string trajectory;   ///< CSV text
+};
+
+/// Simulates one controller of a loaded problem.
+RunOutcome RunController(const io::Problem& problem, io::NamedController& controller);
+
+/// `koopctl simulate`: writes out/report.json and out/<run>.csv. Returns the report.
+Json Simulate(const SimulateArgs& args);
+
+}  // namespace koopctl::app

@@ -1,0 +1,43 @@
+#pragma once
+// The controller interface. A controller is sampled by the simulator every control period T with
+// zero-order hold: at t_k = k T it sees the measured state and the reference and returns the joint
+// torque held on [t_k, t_k+1). Fixed parameters live in the controller object; working state
+// (integrals, fractional histories) is reset by Reset() so that a run repeats exactly.
+//
+// Implementations: control/controllers/*.hpp; all are built by the one factory in factory.hpp.
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "koopctl/core/types.hpp"
+
+namespace koopctl::control {
+
+/// Everything a controller may read at a sample.
+struct ControlInput {
+  double t = 0;       ///< sample time t_k [s]
+  Vec2 q, dq;         ///< measured joint angles [rad] and velocities [rad/s]
+  Vec2 q_ref, dq_ref, ddq_ref;  ///< reference and its first two derivatives
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+
+  /// Torque [N·m] to hold until the next sample. Called once per sample, in time order.
+  virtual Vec2 Compute(const ControlInput& in) = 0;
+  /// Forgets all working state: the next Compute() starts a run from scratch.
+  virtual void Reset() = 0;
+  virtual std::unique_ptr<Controller> Clone() const = 0;
+  /// Controller type, e.g. "pid" (the problem file's `type`).
+  virtual std::string type() const = 0;
+
+  /// Names of extra signals recorded in the trajectory (e.g. the sliding surface s1, s2).
+  virtual std::vector<std::string> SignalNames() const { return {}; }
+  /// Writes the signals of the last Compute(), SignalNames().size() values.
+  virtual void Signals(std::span<double> out) const { (void)out; }
+};
+
+}  // namespace koopctl::control

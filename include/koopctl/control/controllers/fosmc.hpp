@@ -1,0 +1,63 @@
+#pragma once
+// Fractional-order sliding-mode control (seed paper section 4), acceleration-level law mapped to
+// torque through the controller's nominal model M̂, ĥ, Ĝ, F̂:
+//
+//   e = q_d - q,  ė = q̇_d - q̇
+//   s = ė + α D^μ e + β D^-μ e                                            (eq. 8)
+//   corrected (default, PAPER_NOTES item 3):
+//     v = q̈_d + α D^(1+μ) e + β D^(1-μ) e + K_r s,   D^(1+μ) e := D^μ ė (measured velocities)
+//   paper (eqs. 9–14 as printed):
+//     v = q̈_d + α μ D^(1+μ) e - β μ D^(1-μ) e + K_r s
+//   τ = M̂(q) v + ĥ(q, q̇) + Ĝ(q) + F̂(q̇)
+//
+// With the corrected law and an exact nominal model, ṡ = -K_r s. The operators are Grünwald–
+// Letnikov sums sampled at the control period. `form` chooses, per group of terms, whether an
+// operator acts on the signal itself (Riemann–Liouville) or on its deviation from the first
+// sample (Caputo): the derivative terms D^μ e and D^μ ė, and the integral terms D^-μ e and
+// D^(1-μ) e (the derivative of the integral term). The form decides the outcome (the table in
+// PAPER_NOTES): RL derivatives are singular at t = 0 when e(0) ≠ 0; a Caputo integral loses its
+// action on the initial error. Default: Caputo derivatives, RL integrals.
+
+#include <memory>
+
+#include "koopctl/control/controller.hpp"
+#include "koopctl/fractional/operator.hpp"
+#include "koopctl/model/manipulator_plant.hpp"
+
+namespace koopctl::control {
+
+struct FosmcParams {
+  Vec2 alpha = Vec2::Constant(10), beta = Vec2::Constant(5), kr = Vec2::Constant(10);
+  double mu = 0.75;  ///< in (0, 1)
+  enum class Variant { kCorrected, kPaper } variant = Variant::kCorrected;
+  fractional::Form derivative_form = fractional::Form::kCaputo;
+  fractional::Form integral_form = fractional::Form::kRiemannLiouville;
+  fractional::OperatorOptions fractional;
+  void Validate(const std::string& where) const;
+};
+
+class Fosmc final : public Controller {
+ public:
+  /// `period` is the control period T, the step of the GL sums.
+  Fosmc(const FosmcParams& params, std::shared_ptr<const model::ManipulatorPlant> nominal,
+        double period);
+  Fosmc(const Fosmc& other);
+
+  Vec2 Compute(const ControlInput& in) override;
+  void Reset() override;
+  std::unique_ptr<Controller> Clone() const override;
+  std::string type() const override { return "fosmc"; }
+  std::vector<std::string> SignalNames() const override { return {"s1", "s2"}; }
+  void Signals(std::span<double> out) const override;
+
+ private:
+  FosmcParams params_;
+  std::shared_ptr<const model::ManipulatorPlant> nominal_;
+  double period_;
+  // Working state: the four operators D^μ (on e and on ė), D^-μ and D^(1-μ) (on e).
+  std::unique_ptr<fractional::FractionalOperator> d_mu_e_, d_mu_de_, i_mu_e_, d_1mmu_e_;
+  bool started_ = false;
+  Vec2 e0_ = Vec2::Zero(), de0_ = Vec2::Zero(), s_ = Vec2::Zero();
+};
+
+}  // namespace koopctl::control

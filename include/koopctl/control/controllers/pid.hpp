@@ -1,0 +1,47 @@
+#pragma once
+// Per-joint PID, the seed paper's eq. (6) with e = q_d - q (eq. 7):
+//
+//     u = Kp e + Ki ∫e dt + Kd ė,   ė = q̇_d - q̇ (measured velocity, no numerical differentiation)
+//
+// The integral is accumulated by the trapezoid rule over the samples (∫e = 0 at the first
+// sample), optionally clamped to ±integral_limit per joint (anti-windup). The paper does not say
+// whether u is a torque or an acceleration (PAPER_NOTES item 5):
+//   output torque (default):   τ = u
+//   output acceleration:       τ = M̂(q) u, with M̂ the controller's nominal inertia matrix.
+
+#include <memory>
+#include <optional>
+
+#include "koopctl/control/controller.hpp"
+#include "koopctl/model/manipulator_plant.hpp"
+
+namespace koopctl::control {
+
+struct PidParams {
+  Vec2 kp = Vec2::Constant(40), ki = Vec2::Constant(10), kd = Vec2::Constant(20);
+  enum class Output { kTorque, kAcceleration } output = Output::kTorque;
+  std::optional<Vec2> integral_limit;  ///< > 0 per joint, or none
+  /// Throws InputError naming the key (prefixed by `where`) and the bad value.
+  void Validate(const std::string& where) const;
+};
+
+class Pid final : public Controller {
+ public:
+  /// `nominal` is required for the acceleration output (may be null for torque output).
+  Pid(const PidParams& params, std::shared_ptr<const model::ManipulatorPlant> nominal);
+
+  Vec2 Compute(const ControlInput& in) override;
+  void Reset() override;
+  std::unique_ptr<Controller> Clone() const override;
+  std::string type() const override { return "pid"; }
+
+ private:
+  PidParams params_;
+  std::shared_ptr<const model::ManipulatorPlant> nominal_;
+  // Working state.
+  bool started_ = false;
+  double t_prev_ = 0;
+  Vec2 e_prev_ = Vec2::Zero(), integral_ = Vec2::Zero();
+};
+
+}  // namespace koopctl::control

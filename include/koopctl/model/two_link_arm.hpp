@@ -1,0 +1,48 @@
+#pragma once
+// The seed paper's two-link arm (Appendix A): point masses m1, m2 at the ends of massless links of
+// lengths l1, l2, angles measured from the upward vertical (q = 0 is the unstable upright pose),
+// so that G(q) = [-(m1+m2) g l1 sin q1 - m2 g l2 sin(q1+q2), -m2 g l2 sin(q1+q2)].
+//
+//   M(q) = [(m1+m2) l1² + m2 l2² + 2 m2 l1 l2 cos q2,  m2 l2² + m2 l1 l2 cos q2;
+//           m2 l2² + m2 l1 l2 cos q2,                 m2 l2²]
+//
+// Coriolis/centrifugal vector h(q, q̇), with a = m2 l1 l2 sin q2:
+//   lagrange (default): h = [-a (2 q̇1 q̇2 + q̇2²),  a q̇1²]   — from the Lagrangian; conserves energy.
+//   paper:              h = [-a (2 q̇1 q̇2 + q̇2²), -a q̇1 q̇2]  — Appendix A's second row as printed;
+//                       it does not conserve energy (PAPER_NOTES item 1), kept for reproduction.
+
+#include <string>
+
+#include "koopctl/model/manipulator_plant.hpp"
+
+namespace koopctl::model {
+
+enum class CoriolisForm { kLagrange, kPaper };
+
+struct TwoLinkArmParams {
+  double m1 = 1.0, m2 = 1.0;  ///< [kg], > 0
+  double l1 = 1.0, l2 = 1.0;  ///< [m], > 0
+  double g = 9.81;            ///< [m/s²], >= 0
+  CoriolisForm coriolis = CoriolisForm::kLagrange;
+  /// Throws InputError naming the field (prefixed by `where`) and the bad value.
+  void Validate(const std::string& where = "plant") const;
+};
+
+class TwoLinkArm final : public ManipulatorPlant {
+ public:
+  /// Throws InputError if `params` is invalid.
+  explicit TwoLinkArm(const TwoLinkArmParams& params = {});
+
+  Mat2 MassMatrix(const Vec2& q) const override;
+  Vec2 Bias(const Vec2& q, const Vec2& dq) const override;
+  Vec2 Gravity(const Vec2& q) const override;
+  double Energy(const Vec2& q, const Vec2& dq) const override;
+  std::unique_ptr<ManipulatorPlant> Clone() const override;
+
+  const TwoLinkArmParams& params() const { return params_; }
+
+ private:
+  TwoLinkArmParams params_;
+};
+
+}  // namespace koopctl::model

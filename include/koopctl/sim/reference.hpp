@@ -1,0 +1,55 @@
+#pragma once
+// Joint references q_d(t) with their first two derivatives, evaluated in continuous time.
+//  - SineReference: q_d,i = offset_i + amplitude_i sin(ω_i t + phase_i), ω in rad/s (the paper's
+//    q_d = sin t is amplitude 1, ω 1, phase 0, offset 0).
+//  - ConstantReference: a set point.
+//  - PiecewiseLinearReference: linear interpolation of knots (t_j, q_j), held constant outside;
+//    q̇_d is the slope of the current segment and q̈_d = 0 (the slope jumps at knots).
+
+#include <memory>
+#include <vector>
+
+#include "koopctl/core/types.hpp"
+
+namespace koopctl::sim {
+
+struct ReferenceSample {
+  Vec2 q, dq, ddq;
+};
+
+class Reference {
+ public:
+  virtual ~Reference() = default;
+  virtual ReferenceSample Eval(double t) const = 0;
+};
+
+class SineReference final : public Reference {
+ public:
+  SineReference(const Vec2& amplitude, const Vec2& omega, const Vec2& phase, const Vec2& offset);
+  ReferenceSample Eval(double t) const override;
+
+ private:
+  Vec2 amplitude_, omega_, phase_, offset_;
+};
+
+class ConstantReference final : public Reference {
+ public:
+  explicit ConstantReference(const Vec2& value) : value_(value) {}
+  ReferenceSample Eval(double t) const override;
+
+ private:
+  Vec2 value_;
+};
+
+class PiecewiseLinearReference final : public Reference {
+ public:
+  /// `times` strictly increasing, at least one knot; throws InputError otherwise.
+  PiecewiseLinearReference(std::vector<double> times, std::vector<Vec2> values);
+  ReferenceSample Eval(double t) const override;
+
+ private:
+  std::vector<double> times_;
+  std::vector<Vec2> values_;
+};
+
+}  // namespace koopctl::sim

@@ -1,0 +1,81 @@
+#pragma once
+// Closed-loop simulation of a manipulator with a sampled controller.
+//
+// Samples t_k = k T, k = 0..N, N = t_final / T (T the control period). At each t_k the controller
+// sees the measured state x(t_k) and the reference, and its torque τ_k is held (zero-order hold)
+// on [t_k, t_k+1) while the plant q̈ = M⁻¹(sat(τ_k) + d(t) - h - G - F) is integrated: by RK4
+// substeps of at most `max_step`, or by adaptive Dormand–Prince 5(4) across the interval (the
+// torque is constant there, so the right-hand side is smooth). Every sample is passed to the
+// observers (metrics, recorders) in time order.
+//
+// Divergence — a non-finite state or torque, |q̇| beyond `max_velocity`, or a collapsed adaptive
+// step — ends the run with status kDiverged and its time: a result, not an exception.
+
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "koopctl/control/controller.hpp"
+#include "koopctl/model/manipulator_plant.hpp"
+#include "koopctl/sim/disturbance.hpp"
+#include "koopctl/sim/reference.hpp"
+
+namespace koopctl::sim {
+
+enum class Integrator { kRk4, kDormandPrince };
+
+struct SimOptions {
+  double t_final = 20;         ///< [s], > 0
+  double control_period = 1e-4;  ///< T [s], > 0
+  Integrator integrator = Integrator::kRk4;
+  double max_step = 1e-3;      ///< RK4 substep bound [s]
+  double rtol = 1e-8, atol = 1e-10;  ///< Dormand–Prince tolerances
+  double max_velocity = 1e3;   ///< |q̇| [rad/s] beyond which the run counts as diverged
+  double max_steps = 1e8;      ///< refuse runs whose step count would exceed this
+  /// Number of control samples N (t_final / T, rounded when within 1e-9 of an integer).
+  long samples() const;
+  /// RK4 substeps per control period.
+  int substeps() const;
+  /// Throws InputError naming the key (under `where`) and the bad value, including a run whose
+  /// step count would exceed max_steps.
+  void Validate(const std::string& where = "simulation") const;
+};
+
+Integrator ParseIntegrator(const std::string& text, const std::string& key);
+
+/// One control sample, as seen by the observers.
+struct Sample {
+  double t;
+  Vec2 q, dq;
+  Vec2 tau;          ///< torque applied to the plant (after saturation)
+  Vec2 tau_command;  ///< torque the controller asked for
+  ReferenceSample ref;
+  std::span<const double> signals;  ///< the controller's extra signals at this sample
+};
+
+using Observer = std::function<void(const Sample&)>;
+
+enum class SimStatus { kOk, kDiverged };
+std::string ToString(SimStatus status);
+
+struct SimResult {
+  SimStatus status = SimStatus::kOk;
+  double t_end = 0;      ///< last sample time reached
+  long samples = 0;      ///< samples passed to the observers
+  std::string message;   ///< why the run diverged (empty when ok)
+  Vec2 q_final, dq_final;  ///< state at the last sample passed to the observers
+  long integrator_steps = 0;
+};
+
+struct InitialState {
+  Vec2 q = Vec2::Zero(), dq = Vec2::Zero();
+};
+
+/// Runs the closed loop. The controller is Reset() first. Throws InputError if options are invalid.
+SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& controller,
+                   const Reference& reference, const Disturbance& disturbance,
+                   const InitialState& x0, const SimOptions& options,
+                   const std::vector<Observer>& observers);
+
+}  // namespace koopctl::sim

@@ -1,0 +1,2 @@
+target_sources(koopctl PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/simulate.cpp)

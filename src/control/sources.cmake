@@ -1,0 +1,4 @@
+target_sources(koopctl PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/factory.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/controllers/fosmc.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/controllers/pid.cpp)

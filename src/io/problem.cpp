@@ -1,0 +1,120 @@
+#include "koopctl/io/problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "koopctl/control/factory.hpp"
+#include "koopctl/core/error.hpp"
+#include "koopctl/io/output.hpp"
+#include "koopctl/model/plant_config.hpp"
+#include "koopctl/sim/config.hpp"
+
+namespace koopctl::io {
+
+void ApplyOverride(Json& problem, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  KOOPCTL_THROW_UNLESS(eq != std::string::npos && eq > 0,
+                       "--set " << assignment << ": expected path=value, e.g. simulation.control_period=1e-3");
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  Json value;
+  try {
+    value = Json::parse(text);
+  } catch (const Json::parse_error&) {
+    value = text;  // a bare word, e.g. plant.coriolis=paper
+  }
+  Json* node = &problem;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? dot : dot - start);
+    KOOPCTL_THROW_UNLESS(!key.empty(), "--set " << assignment << ": empty key in the path");
+    KOOPCTL_THROW_UNLESS(node->is_object() || node->is_null(),
+                         "--set " << assignment << ": " << path.substr(0, start ? start - 1 : 0)
+                                  << " is not an object");
+    if (dot == std::string::npos) {
+      (*node)[key] = value;
+      return;
+    }
+    node = &(*node)[key];
+    start = dot + 1;
+  }
+}
+
+Problem LoadProblem(const std::filesystem::path& path, const std::vector<std::string>& overrides,
+                    const std::vector<std::string>& only) {
+  Problem p;
+  p.source = path.string();
+  p.base_dir = path.parent_path();
+  p.json = ReadJsonFile(path);
+  for (const auto& o : overrides) ApplyOverride(p.json, o);
+
+  ConfigNode top(p.json, p.source, "");
+  p.name = top.String("name", path.stem().string());
+  p.description = top.String("description", "");
+  {
+    ConfigNode node = top.Child("plant");
+    p.plant = model::MakePlant(node);
+  }
+  {
+    ConfigNode node = top.Child("initial_state");
+    p.initial_state = sim::ReadInitialState(node);
+  }
+  {
+    ConfigNode node = top.Child("reference");
+    p.reference = sim::MakeReference(node, p.base_dir);
+  }
+  if (top.Optional("disturbance")) {
+    ConfigNode node = top.Child("disturbance");
+    p.disturbance = sim::MakeDisturbance(node);
+  } else {
+    p.disturbance = std::make_unique<sim::NoDisturbance>();
+  }
+  {
+    ConfigNode node = top.Child("simulation");
+    // record_period belongs to the output, not the integration: read it here.
+    p.record_period = node.Number("record_period", 1e-3, Range::Positive());
+    p.simulation = sim::ReadSimOptions(node);
+  }
+  if (top.Optional("report")) {
+    ConfigNode node = top.Child("report");
+    p.error_times = node.Numbers("error_times", Range::NonNegative());
+    node.Finish();
+  }
+  // Sections read by other commands (collect, tune); `simulate` does not use them.
+  for (const char* section : {"collect", "cost", "tuning", "scenarios"}) top.Optional(section);
+
+  ConfigNode controllers = top.Child("controllers");
+  std::vector<std::string> names;
+  for (const auto& item : p.json["controllers"].items()) names.push_back(item.key());
+  KOOPCTL_THROW_UNLESS(!names.empty(), controllers.Location() << ": expected at least one controller");
+  std::vector<std::string> selected = only.empty() ? names : only;
+  for (const auto& name : selected) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      const std::string near = NearestWord(name, names);
+      KOOPCTL_THROW("--controllers: no controller \"" << name << "\" in " << p.source
+                                                      << " (available: " << list << ")"
+                                                      << (near.empty() ? "" : "; did you mean \"" + near + "\"?"));
+    }
+  }
+  const control::ControllerContext context{p.plant, p.simulation.control_period,
+                                           p.simulation.t_final, p.base_dir};
+  for (const auto& name : names) {
+    ConfigNode spec = controllers.Child(name);  // every controller is validated, selected or not
+    auto controller = control::MakeController(spec, context);
+    if (std::find(selected.begin(), selected.end(), name) != selected.end()) {
+      p.controllers.push_back({name, std::move(controller)});
+    }
+  }
+  // Keep the order the user asked for.
+  std::stable_sort(p.controllers.begin(), p.controllers.end(), [&](const auto& a, const auto& b) {
+    return std::find(selected.begin(), selected.end(), a.name) <
+           std::find(selected.begin(), selected.end(), b.name);
+  });
+  top.Finish();
+  return p;
+}
+
+}  // namespace koopctl::io

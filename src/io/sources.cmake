@@ -1,0 +1,4 @@
+target_sources(koopctl PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/output.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/problem.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trajectory.cpp)

@@ -1,0 +1,61 @@
+#include "koopctl/model/two_link_arm.hpp"
+
+#include <cmath>
+
+#include "koopctl/core/error.hpp"
+
+namespace koopctl::model {
+
+void TwoLinkArmParams::Validate(const std::string& where) const {
+  const auto positive = [&](double v, const char* name) {
+    KOOPCTL_THROW_UNLESS(std::isfinite(v) && v > 0,
+                         where << "." << name << ": expected a finite value > 0, got " << v);
+  };
+  positive(m1, "m1");
+  positive(m2, "m2");
+  positive(l1, "l1");
+  positive(l2, "l2");
+  KOOPCTL_THROW_UNLESS(std::isfinite(g) && g >= 0,
+                       where << ".g: expected a finite value >= 0, got " << g);
+}
+
+TwoLinkArm::TwoLinkArm(const TwoLinkArmParams& params) : params_(params) { params_.Validate(); }
+
+Mat2 TwoLinkArm::MassMatrix(const Vec2& q) const {
+  const auto& p = params_;
+  const double c2 = std::cos(q[1]);
+  const double m22 = p.m2 * p.l2 * p.l2;
+  const double m12 = m22 + p.m2 * p.l1 * p.l2 * c2;
+  Mat2 M;
+  M << (p.m1 + p.m2) * p.l1 * p.l1 + m22 + 2 * p.m2 * p.l1 * p.l2 * c2, m12, m12, m22;
+  return M;
+}
+
+Vec2 TwoLinkArm::Bias(const Vec2& q, const Vec2& dq) const {
+  const double a = params_.m2 * params_.l1 * params_.l2 * std::sin(q[1]);
+  const double h1 = -a * (2 * dq[0] * dq[1] + dq[1] * dq[1]);
+  const double h2 = params_.coriolis == CoriolisForm::kLagrange ? a * dq[0] * dq[0]     // Lagrangian
+                                                                 : -a * dq[0] * dq[1];  // Appendix A
+  return {h1, h2};
+}
+
+Vec2 TwoLinkArm::Gravity(const Vec2& q) const {
+  const auto& p = params_;
+  const double s12 = std::sin(q[0] + q[1]);
+  return {-(p.m1 + p.m2) * p.g * p.l1 * std::sin(q[0]) - p.m2 * p.g * p.l2 * s12,
+          -p.m2 * p.g * p.l2 * s12};
+}
+
+double TwoLinkArm::Energy(const Vec2& q, const Vec2& dq) const {
+  const auto& p = params_;
+  // Heights of the point masses above the shoulder, angles from the upward vertical.
+  const double potential = (p.m1 + p.m2) * p.g * p.l1 * std::cos(q[0]) +
+                           p.m2 * p.g * p.l2 * std::cos(q[0] + q[1]);
+  return 0.5 * dq.dot(MassMatrix(q) * dq) + potential;
+}
+
+std::unique_ptr<ManipulatorPlant> TwoLinkArm::Clone() const {
+  return std::make_unique<TwoLinkArm>(*this);
+}
+
+}  // namespace koopctl::model

@@ -1,0 +1,78 @@
+#include "koopctl/report/metrics.hpp"
+
+#include "koopctl/core/csv.hpp"
+#include <cmath>
+
+namespace koopctl::report {
+
+namespace {
+Json Pair(const Vec2& v) { return Json::array({v[0], v[1]}); }
+}  // namespace
+
+Json Metrics::ToJson() const {
+  Json j;
+  j["iae"] = Pair(iae);
+  j["ise"] = Pair(ise);
+  j["itae"] = Pair(itae);
+  j["rmse"] = Pair(rmse);
+  j["max_abs_error"] = Pair(max_abs_error);
+  j["effort"] = Pair(effort);
+  j["max_abs_torque"] = Pair(max_abs_torque);
+  j["torque_variation"] = Pair(torque_variation);
+  j["time_saturated"] = Pair(time_saturated);
+  Json at = Json::object();
+  for (const auto& [t, e] : error_at) at[FormatDouble(t)] = Pair(e);
+  j["error_at"] = at;
+  j["duration"] = duration;
+  return j;
+}
+
+MetricsAccumulator::MetricsAccumulator(std::vector<double> error_times)
+    : error_times_(std::move(error_times)) {}
+
+void MetricsAccumulator::Add(const sim::Sample& s) {
+  const Vec2 e = s.ref.q - s.q;
+  const Vec2 abs_e = e.cwiseAbs();
+  const Vec2 saturated_mask = ((s.tau - s.tau_command).array().abs() > 0).cast<double>();
+  if (started_) {
+    const double dt = s.t - t_prev_;
+    const Vec2 abs_prev = e_prev_.cwiseAbs();
+    m_.iae += 0.5 * dt * (abs_e + abs_prev);
+    m_.ise += 0.5 * dt * (e.cwiseAbs2() + e_prev_.cwiseAbs2());
+    m_.itae += 0.5 * dt * (s.t * abs_e + t_prev_ * abs_prev);
+    m_.effort += dt * tau_prev_.cwiseAbs2();  // τ_k-1 was held over [t_k-1, t_k)
+    m_.time_saturated += dt * saturated_mask_prev_;
+    m_.torque_variation += (s.tau - tau_prev_).cwiseAbs();
+    for (double te : error_times_) {
+      if (te > t_prev_ && te <= s.t) {
+        const double w = (te - t_prev_) / dt;
+        m_.error_at[te] = (1 - w) * e_prev_ + w * e;
+      }
+    }
+  } else {
+    t0_ = s.t;
+    for (double te : error_times_) {
+      if (te == s.t) m_.error_at[te] = e;
+    }
+  }
+  m_.max_abs_error = m_.max_abs_error.cwiseMax(abs_e);
+  m_.max_abs_torque = m_.max_abs_torque.cwiseMax(s.tau.cwiseAbs());
+  started_ = true;
+  t_prev_ = s.t;
+  e_prev_ = e;
+  tau_prev_ = s.tau;
+  saturated_mask_prev_ = saturated_mask;
+}
+
+sim::Observer MetricsAccumulator::AsObserver() {
+  return [this](const sim::Sample& s) { Add(s); };
+}
+
+Metrics MetricsAccumulator::Result() const {
+  Metrics m = m_;
+  m.duration = t_prev_ - t0_;
+  if (m.duration > 0) m.rmse = (m.ise / m.duration).cwiseSqrt();
+  return m;
+}
+
+}  // namespace koopctl::report

@@ -1,0 +1,135 @@
+#include "koopctl/sim/simulation.hpp"
+
+#include <array>
+#include <cmath>
+#include <sstream>
+
+#include "koopctl/core/error.hpp"
+#include "koopctl/sim/integrators.hpp"
+
+namespace koopctl::sim {
+
+long SimOptions::samples() const {
+  const double ratio = t_final / control_period;
+  const double nearest = std::round(ratio);
+  return static_cast<long>(std::abs(ratio - nearest) < 1e-9 * std::max(1.0, ratio) ? nearest
+                                                                                   : std::ceil(ratio));
+}
+
+int SimOptions::substeps() const {
+  return std::max(1, static_cast<int>(std::ceil(control_period / max_step - 1e-9)));
+}
+
+void SimOptions::Validate(const std::string& where) const {
+  const auto positive = [&](double v, const char* key) {
+    KOOPCTL_THROW_UNLESS(std::isfinite(v) && v > 0,
+                         where << "." << key << ": expected a finite value > 0, got " << v);
+  };
+  positive(t_final, "t_final");
+  positive(control_period, "control_period");
+  positive(max_step, "max_step");
+  positive(rtol, "rtol");
+  positive(atol, "atol");
+  positive(max_velocity, "max_velocity");
+  KOOPCTL_THROW_UNLESS(control_period <= t_final, where << ".control_period: expected at most t_final = "
+                                                      << t_final << ", got " << control_period);
+  const double steps = static_cast<double>(samples()) *
+                       (integrator == Integrator::kRk4 ? substeps() : 1);
+  KOOPCTL_THROW_UNLESS(steps <= max_steps,
+                       where << ": t_final = " << t_final << " s at control_period = "
+                                                << control_period << " s would take " << steps
+                                                << " integration steps, more than max_steps = "
+                                                << max_steps);
+}
+
+Integrator ParseIntegrator(const std::string& text, const std::string& key) {
+  if (text == "rk4") return Integrator::kRk4;
+  if (text == "dopri5" || text == "ode45" || text == "dormand_prince") return Integrator::kDormandPrince;
+  KOOPCTL_THROW(key << ": expected \"rk4\" or \"dopri5\" (alias \"ode45\"), got \"" << text << "\"");
+}
+
+std::string ToString(SimStatus status) { return status == SimStatus::kOk ? "ok" : "diverged"; }
+
+namespace {
+
+bool Finite(const Vec2& v) { return std::isfinite(v[0]) && std::isfinite(v[1]); }
+
+}  // namespace
+
+SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& controller,
+                   const Reference& reference, const Disturbance& disturbance,
+                   const InitialState& x0, const SimOptions& options,
+                   const std::vector<Observer>& observers) {
+  options.Validate();
+  controller.Reset();
+  const long n = options.samples();
+  const double T = options.control_period;
+  const int substeps = options.substeps();
+  const double h = T / substeps;
+
+  std::vector<double> signals(controller.SignalNames().size());
+  Vec4 x;
+  x << x0.q, x0.dq;
+  SimResult result;
+  DormandPrinceState dopri;
+  const DormandPrinceOptions dopri_options{options.rtol, options.atol, 1e-12, 100'000'000};
+
+  Vec2 tau = Vec2::Zero();
+  for (long k = 0; k <= n; ++k) {
+    // t_k = k T (not accumulated, so that the grid does not drift).
+    const double t = k == n ? options.t_final : static_cast<double>(k) * T;
+    const Vec2 q = x.head<2>(), dq = x.tail<2>();
+    const ReferenceSample ref = reference.Eval(t);
+    const Vec2 tau_command = controller.Compute({t, q, dq, ref.q, ref.dq, ref.ddq});
+    controller.Signals(signals);
+    result.t_end = t;
+    result.q_final = q;
+    result.dq_final = dq;
+    if (!Finite(tau_command)) {
+      result.status = SimStatus::kDiverged;
+      result.message = "controller returned a non-finite torque";
+      break;
+    }
+    tau = plant.Saturate(tau_command);
+    const Sample sample{t, q, dq, tau, tau_command, ref, signals};
+    for (const auto& observe : observers) observe(sample);
+    ++result.samples;
+    if (k == n) break;
+
+    const auto f = [&](double s, const Vec4& y) {
+      Vec4 dy;
+      dy.head<2>() = y.tail<2>();
+      dy.tail<2>() = plant.Acceleration(y.head<2>(), y.tail<2>(), tau, disturbance.Eval(s));
+      return dy;
+    };
+    const double t_next = static_cast<double>(k + 1) * T;
+    bool step_ok = true;
+    if (options.integrator == Integrator::kRk4) {
+      for (int j = 0; j < substeps; ++j) x = Rk4Step(f, t + j * h, x, h);
+      result.integrator_steps += substeps;
+    } else {
+      step_ok = IntegrateDormandPrince(f, t, std::min(t_next, options.t_final), x, dopri,
+                                       dopri_options);
+      result.integrator_steps = dopri.steps;
+    }
+    const bool finite = x.allFinite();
+    if (!step_ok || !finite || x.tail<2>().cwiseAbs().maxCoeff() > options.max_velocity) {
+      std::ostringstream why;
+      if (!step_ok) {
+        why << "adaptive step size collapsed";
+      } else if (!finite) {
+        why << "state became non-finite";
+      } else {
+        why << "|dq| exceeded max_velocity = " << options.max_velocity << " rad/s";
+      }
+      why << " between t = " << t << " and t = " << t_next << " s";
+      result.status = SimStatus::kDiverged;
+      result.message = why.str();
+      result.t_end = t_next;
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace koopctl::sim
