@@ -14,6 +14,16 @@
 // the two coincide, and Caputo is accepted and means RL). Method: kExact keeps the full memory
 // (cost O(n) per push); kFast has near-constant cost per push with a user-set tolerance.
 // Neither truncates the memory: the tail of a fractional integral does not vanish.
+//
+// Orders: kExact accepts a in (-1, 0) ∪ (0, 2) (Caputo only up to a = 1: for 1 < a < 2 the Caputo
+// derivative also subtracts t f'(0), which a sample stream cannot know; take D^(a-1) of f' instead).
+// kFast accepts 0 < |a| < 1 and guarantees, for every push,
+//     |fast - exact| <= eps_w h^(-a) Σ_{k>=K0} |w_k| |f_{n-k}|,
+// with eps_w <= tolerance the relative weight error it measured at construction (see
+// fast_operator.hpp; FastOperator::weight_error_bound()). Both forms, any number of channels.
+//
+// Most users want MakeOperator(); the concrete classes are in exact_operator.hpp and
+// fast_operator.hpp.
 
 #include <memory>
 #include <span>
@@ -58,8 +68,10 @@ class FractionalOperator {
   virtual long samples() const = 0;
 };
 
-/// Builds an operator of order `order` (|order| < 1, order != 0 for kFast; any order > -1 and
-/// != 0 for kExact), step h > 0, `channels` >= 1. Throws InputError on bad arguments.
+/// Builds an operator of order `order` (0 < |order| < 1 for kFast; order in (-1, 0) ∪ (0, 2) for
+/// kExact, order <= 1 with Caputo), step h > 0, `channels` >= 1. Throws InputError on bad
+/// arguments (the message names the argument and its value), and InputError if kFast cannot meet
+/// `options.tolerance`.
 std::unique_ptr<FractionalOperator> MakeOperator(double order, double h, int channels, Form form,
                                                  const OperatorOptions& options = {});
 
