@@ -61,11 +61,15 @@ Vec2 Fosmc::Compute(const ControlInput& in) {
   const Vec2 de_d = caputo_d ? Vec2(de - de0_) : de;
   const Vec2 e_i = caputo_i ? Vec2(e - e0_) : e;
 
-  Vec2 d_mu_e, d_mu_de, i_mu_e, d_1mmu_e;
-  d_mu_e_->Push(e_d, d_mu_e);
-  d_mu_de_->Push(de_d, d_mu_de);
-  i_mu_e_->Push(e_i, i_mu_e);
-  d_1mmu_e_->Push(e_i, d_1mmu_e);
+  const auto push = [](fractional::FractionalOperator& op, const Vec2& f) {
+    Vec2 out;
+    op.Push(std::span<const double>(f.data(), 2), std::span<double>(out.data(), 2));
+    return out;
+  };
+  const Vec2 d_mu_e = push(*d_mu_e_, e_d);
+  const Vec2 d_mu_de = push(*d_mu_de_, de_d);
+  const Vec2 i_mu_e = push(*i_mu_e_, e_i);
+  const Vec2 d_1mmu_e = push(*d_1mmu_e_, e_d);
 
   const Vec2& a = params_.alpha;
   const Vec2& b = params_.beta;

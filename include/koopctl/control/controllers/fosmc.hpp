@@ -11,12 +11,12 @@
 //   τ = M̂(q) v + ĥ(q, q̇) + Ĝ(q) + F̂(q̇)
 //
 // With the corrected law and an exact nominal model, ṡ = -K_r s. The operators are Grünwald–
-// Letnikov sums sampled at the control period. `form` chooses, per group of terms, whether an
-// operator acts on the signal itself (Riemann–Liouville) or on its deviation from the first
-// sample (Caputo): the derivative terms D^μ e and D^μ ė, and the integral terms D^-μ e and
-// D^(1-μ) e (the derivative of the integral term). The form decides the outcome (the table in
-// PAPER_NOTES): RL derivatives are singular at t = 0 when e(0) ≠ 0; a Caputo integral loses its
-// action on the initial error. Default: Caputo derivatives, RL integrals.
+// Letnikov sums sampled at the control period. `form` chooses, per group, whether an operator acts
+// on the signal itself (Riemann–Liouville) or on its deviation from the first sample (Caputo):
+// the derivative group (the positive orders D^μ e, D^μ ė and D^(1-μ) e) and the integral group
+// (D^-μ e). The form decides the outcome (the table in PAPER_NOTES): an RL derivative of
+// e(0) ≠ 0 is singular at t = 0 (D^a c = c t^-a / Γ(1-a)); a Caputo integral loses its action on
+// the initial error. Default: Caputo derivatives, RL integral.
 
 #include <memory>
 
