@@ -53,7 +53,7 @@ double PowerLaw(double a, double p, double t) {
   return std::tgamma(p + 1.0) / std::tgamma(p + 1.0 - a) * std::pow(t, p - a);
 }
 
-TEST(ExactGl, PowerLawsDerivativesAndIntegrals) {
+TEST(fractional_exact, PowerLawsDerivativesAndIntegrals) {
   for (double a : {-0.75, -0.5, -0.25, 0.25, 0.5, 0.75, 1.5}) {
     for (double p : {1.0, 2.0, 3.0}) {
       const double t = 1.7;
@@ -63,7 +63,7 @@ TEST(ExactGl, PowerLawsDerivativesAndIntegrals) {
   }
 }
 
-TEST(ExactGl, CaputoTabulatedValues) {
+TEST(fractional_exact, CaputoTabulatedValues) {
   const auto t5 = [](double x) { return std::pow(x, 5); };
   ExpectFirstOrder({0.5, Form::kCaputo, t5, 3.2, 430.0306216488329, 4000});
   ExpectFirstOrder({0.25, Form::kCaputo, t5, 3.2, 382.1228113951680, 4000});
@@ -73,7 +73,7 @@ TEST(ExactGl, CaputoTabulatedValues) {
                     -0.505891017154289, 4000});
 }
 
-TEST(ExactGl, FirstOrderConvergenceOfHalfDerivativeOfT) {
+TEST(fractional_exact, FirstOrderConvergenceOfHalfDerivativeOfT) {
   const double expected = 1.0 / std::tgamma(1.5);  // D^0.5 t at t = 1
   const auto id = [](double x) { return x; };
   std::vector<double> errors;
@@ -100,7 +100,7 @@ double MittagLeffler2(double b, double z) {
   return sum;
 }
 
-TEST(ExactGl, SineFromZeroIsMittagLefflerNotPhaseShift) {
+TEST(fractional_exact, SineFromZeroIsMittagLefflerNotPhaseShift) {
   const double t = 1.0;  // early: the start-up transient decays like t^(-1-mu)
   for (double mu : {-0.5, 0.5, 0.75}) {
     const double expected = std::pow(t, 1.0 - mu) * MittagLeffler2(2.0 - mu, -t * t);
@@ -112,7 +112,7 @@ TEST(ExactGl, SineFromZeroIsMittagLefflerNotPhaseShift) {
   }
 }
 
-TEST(ExactGl, ConstantsRiemannLiouvilleVersusCaputo) {
+TEST(fractional_exact, ConstantsRiemannLiouvilleVersusCaputo) {
   const double c = 2.5;
   const auto constant = [c](double) { return c; };
   const double t = 2.0;
@@ -131,7 +131,7 @@ TEST(ExactGl, ConstantsRiemannLiouvilleVersusCaputo) {
             GlAt(-0.5, Form::kRiemannLiouville, constant, t, 2000));
 }
 
-TEST(ExactGl, ChannelsAreIndependentAndGrowthKeepsHistory) {
+TEST(fractional_exact, ChannelsAreIndependentAndGrowthKeepsHistory) {
   // Capacity starts at min(max_samples, 65536): max_samples = 10 forces several doublings.
   OperatorOptions options;
   options.max_samples = 10;

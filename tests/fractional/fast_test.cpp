@@ -76,7 +76,7 @@ Agreement Compare(FastOperator& fast, const std::vector<std::vector<double>>& f,
   return result;
 }
 
-TEST(FastGl, AgreesWithExactWithinTheStatedBound) {
+TEST(fractional_fast, AgreesWithExactWithinTheStatedBound) {
   const long n = 100'000;
   const auto f = Signals(n);
   for (double a : {-0.75, -0.25, 0.25, 0.5, 0.75}) {
@@ -95,7 +95,7 @@ TEST(FastGl, AgreesWithExactWithinTheStatedBound) {
   }
 }
 
-TEST(FastGl, MatchesExactOperatorOnEveryPush) {
+TEST(fractional_fast, MatchesExactOperatorOnEveryPush) {
   const long n = 20'000;
   const auto f = Signals(n);
   for (double a : {-0.5, 0.5}) {
@@ -150,10 +150,15 @@ void ExpectResetAndCloneRepeat(Method method) {
   EXPECT_EQ(run(*clone, 1500, 3000), run(*op, 1500, 3000));
 }
 
-TEST(FastGl, ResetAndCloneRepeatBitForBit) { ExpectResetAndCloneRepeat(Method::kFast); }
-TEST(ExactGl, ResetAndCloneRepeatBitForBit) { ExpectResetAndCloneRepeat(Method::kExact); }
+// Suite names start with "fractional" so that `ctest -R fractional` selects them.
+TEST(fractional_fast, ResetAndCloneRepeatBitForBit) {
+  ExpectResetAndCloneRepeat(Method::kFast);
+}
+TEST(fractional_exact, ResetAndCloneRepeatBitForBit) {
+  ExpectResetAndCloneRepeat(Method::kExact);
+}
 
-TEST(FastGl, CompressionIsMeasuredOverTheHistoryLength) {
+TEST(fractional_fast, CompressionIsMeasuredOverTheHistoryLength) {
   const auto soe = CompressGlWeights(-0.75, 1e-10, 1'000'000, FastOperator::kWindow);
   EXPECT_LE(soe->weight_error, 1e-10);
   EXPECT_GE(soe->checked_up_to, 990'000);  // the geometric sample reaches the last k

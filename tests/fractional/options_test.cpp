@@ -26,7 +26,7 @@ void ExpectInputError(const std::function<void()>& call, const std::vector<std::
   }
 }
 
-TEST(FractionalOptions, ParsesFormsAndMethods) {
+TEST(fractional_options, ParsesFormsAndMethods) {
   EXPECT_EQ(ParseForm("rl", "k"), Form::kRiemannLiouville);
   EXPECT_EQ(ParseForm("riemann_liouville", "k"), Form::kRiemannLiouville);
   EXPECT_EQ(ParseForm("caputo", "k"), Form::kCaputo);
@@ -40,7 +40,7 @@ TEST(FractionalOptions, ParsesFormsAndMethods) {
                    {"control.fosmc.method", "\"slow\""});
 }
 
-TEST(FractionalOptions, BadArgumentsNameThemselves) {
+TEST(fractional_options, BadArgumentsNameThemselves) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const Form rl = Form::kRiemannLiouville;
   for (Method method : {Method::kExact, Method::kFast}) {
@@ -67,7 +67,7 @@ TEST(FractionalOptions, BadArgumentsNameThemselves) {
                    {"order", "got 2"});
 }
 
-TEST(FractionalOptions, BadOptionsNameTheField) {
+TEST(fractional_options, BadOptionsNameTheField) {
   const Form rl = Form::kRiemannLiouville;
   ExpectInputError([&] { MakeOperator(0.5, 0.01, 1, rl, {Method::kFast, 0.0, 1000}); },
                    {"tolerance", "got 0"});

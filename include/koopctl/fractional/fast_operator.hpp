@@ -5,7 +5,8 @@
 //  - a window k < K0 = kWindow, applied exactly from a ring buffer of the last K0 samples, and
 //  - the tail k >= K0, where w_k ≈ ŵ_k = Σ_j rho_j r_j^(k-K0) (soe.hpp), so that
 //        Σ_{k>=K0} ŵ_k g_{n-k} = Σ_j U_j(n),   U_j(n) = r_j U_j(n-1) + rho_j g_{n-K0}.
-// Cost per push and channel: O(K0 + J) with J ~ 60-130 nodes (J grows like log N); memory O(K0+J).
+// Cost per push and channel: O(K0 + J); J grows like log N (measured at tolerance 1e-10: 60-72
+// for N = 1e5, 96 for 1e7, <= 110 for 1e8). Memory O(K0 + J) per channel.
 // The memory is never truncated: every past sample stays in the U_j.
 //
 // Error bound (for n < max_samples): with eps_w = weight_error_bound() <= tolerance,
