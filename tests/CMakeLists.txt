@@ -7,7 +7,7 @@ function(koopctl_add_test module)
   target_link_libraries(${module}_test PRIVATE koopctl::koopctl GTest::gtest_main koopctl_warnings)
   target_compile_definitions(${module}_test PRIVATE
     KOOPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KOOPCTL_BINARY="$<TARGET_FILE:koopctl_cli>")
-  gtest_discover_tests(${module}_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${module}_test TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 foreach(module IN LISTS KOOPCTL_MODULES ITEMS cli)

@@ -28,14 +28,14 @@ std::string NearestWord(const std::string& word, const std::vector<std::string>&
   int best_distance = std::numeric_limits<int>::max();
   for (const auto& c : candidates) {
     const int d = EditDistance(word, c);
-    if (d < best_distance) {
+    // A suggestion is useful only when fewer than about half of the longer word's letters change.
+    const int allowed = static_cast<int>((std::max(word.size(), c.size()) + 1) / 2);
+    if (d <= allowed && d < best_distance) {
       best_distance = d;
       best = c;
     }
   }
-  // A suggestion is useful only when it is closer than a rewrite of most of the word.
-  const int allowed = std::max<int>(2, static_cast<int>(word.size()) / 2);
-  return best_distance <= allowed ? best : std::string{};
+  return best;
 }
 
 bool Range::Contains(double v) const {

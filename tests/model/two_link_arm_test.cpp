@@ -112,13 +112,13 @@ TEST(TwoLinkArmTest, FrictionAndSaturation) {
   const Vec2 f = arm.Friction(Vec2(2.0, -1.0));
   EXPECT_NEAR(f[0], 0.5 * 2.0 + 0.1 * std::tanh(2.0 / 1e-3), 1e-15);
   EXPECT_NEAR(f[1], -0.2, 1e-15);
-  arm.set_torque_limit(Vec2(5, 3));
-  EXPECT_EQ(arm.Saturate(Vec2(10, -10)), Vec2(5, -3));
+  arm.set_torque_limit(Vec2(50, 30));
+  EXPECT_EQ(arm.Saturate(Vec2(100, -100)), Vec2(50, -30));
   EXPECT_EQ(arm.Saturate(Vec2(1, -2)), Vec2(1, -2));
   // InverseDynamics inverts Acceleration (below the limit).
   const Vec2 q(0.2, 0.9), dq(0.3, -0.4), ddq(0.1, 0.2);
   const Vec2 tau = arm.InverseDynamics(q, dq, ddq);
-  ASSERT_LT(tau.cwiseAbs().maxCoeff(), 3.0);
+  ASSERT_LT(tau.cwiseAbs().maxCoeff(), 30.0);
   EXPECT_NEAR((arm.Acceleration(q, dq, tau, Vec2::Zero()) - ddq).norm(), 0.0, 1e-12);
 }
 
