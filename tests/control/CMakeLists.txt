@@ -1,0 +1,4 @@
+koopctl_add_test(control
+  ${CMAKE_CURRENT_SOURCE_DIR}/pid_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fosmc_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/factory_test.cpp)

@@ -1,0 +1,87 @@
+#include "koopctl/control/factory.hpp"
+
+#include <gtest/gtest.h>
+
+#include "koopctl/core/error.hpp"
+#include "koopctl/model/two_link_arm.hpp"
+
+namespace koopctl::control {
+namespace {
+
+ControllerContext Context() {
+  ControllerContext c;
+  c.plant = std::make_shared<model::TwoLinkArm>();
+  c.control_period = 1e-3;
+  c.t_final = 1;
+  return c;
+}
+
+std::unique_ptr<Controller> Make(const std::string& text) {
+  const Json j = Json::parse(text);
+  ConfigNode node(j, "p.json", "controllers.c");
+  return MakeController(node, Context());
+}
+
+// The contract every registered controller meets: finite torque of the right size, Reset()
+// repeats a run exactly, Clone() behaves the same.
+TEST(ControllerFactoryTest, EveryTypeMeetsTheContract) {
+  for (const auto& type : ControllerTypes()) {
+    SCOPED_TRACE(type);
+    auto c = Make(R"({"type": ")" + type + R"("})");
+    EXPECT_EQ(c->type(), type);
+    std::vector<Vec2> first;
+    ControlInput in{0.0, Vec2(0.3, 0.1), Vec2(0.0, 0.2), Vec2(0.5, 0.5), Vec2(1, 1), Vec2(0, 0)};
+    for (int k = 0; k < 20; ++k) {
+      in.t = k * 1e-3;
+      in.q[1] += 1e-3;
+      first.push_back(c->Compute(in));
+      EXPECT_TRUE(first.back().allFinite());
+      std::vector<double> signals(c->SignalNames().size());
+      c->Signals(signals);
+    }
+    auto clone = c->Clone();
+    EXPECT_EQ(clone->Compute(in), c->Compute(in));
+    c->Reset();
+    in.q = Vec2(0.3, 0.1);
+    for (int k = 0; k < 20; ++k) {
+      in.t = k * 1e-3;
+      in.q[1] += 1e-3;
+      EXPECT_EQ(c->Compute(in), first[k]);
+    }
+  }
+}
+
+TEST(ControllerFactoryTest, ErrorsNameTheKey) {
+  const auto message = [](const std::string& text) {
+    try {
+      Make(text);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(R"({"type": "pid", "kpp": 3})"),
+            "koopctl: p.json: controllers.c.kpp: unknown key (did you mean \"kp\"?)");
+  EXPECT_EQ(message(R"({"type": "fosmc", "mu": 1.5})"),
+            "koopctl: p.json: controllers.c.mu: expected a finite number > 0 and < 1, got 1.5");
+  EXPECT_EQ(message(R"({"type": "pdi"})"),
+            "koopctl: p.json: controllers.c.type: expected one of \"pid\", \"fosmc\", \"none\", got "
+            "\"pdi\" (did you mean \"pid\"?)");
+  EXPECT_NE(message(R"({"type": "fosmc", "fractional": {"method": "fastest"}})").find("fractional.method"),
+            std::string::npos);
+  EXPECT_EQ(message(R"({"type": "pid", "kp": [1, 2, 3]})"),
+            "koopctl: p.json: controllers.c.kp: expected a number or an array of 2 numbers (one per "
+            "joint), got [1,2,3]");
+}
+
+TEST(ControllerFactoryTest, NominalModelCanDifferFromThePlant) {
+  // A PID with acceleration output maps through its own model: a heavier nominal m2 gives a
+  // different torque for the same input.
+  auto a = Make(R"({"type": "pid", "output": "acceleration"})");
+  auto b = Make(R"({"type": "pid", "output": "acceleration", "model": {"m2": 1.5}})");
+  const ControlInput in{0.0, Vec2(0.3, 0.1), Vec2(0.0, 0.2), Vec2(0.5, 0.5), Vec2(1, 1), Vec2(0, 0)};
+  EXPECT_GT((a->Compute(in) - b->Compute(in)).norm(), 1e-3);
+}
+
+}  // namespace
+}  // namespace koopctl::control
