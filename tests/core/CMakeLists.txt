@@ -1,1 +1,3 @@
-koopctl_add_test(core ${CMAKE_CURRENT_SOURCE_DIR}/error_test.cpp)
+koopctl_add_test(core
+  ${CMAKE_CURRENT_SOURCE_DIR}/config_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/error_test.cpp)

@@ -1,0 +1,2 @@
+koopctl_add_test(app ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cpp)
+add_dependencies(app_test koopctl_cli)

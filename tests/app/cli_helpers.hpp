@@ -1,0 +1,54 @@
+#pragma once
+// Runs the koopctl executable as a user would and captures its exit status and stderr.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace koopctl::testing {
+
+struct CliResult {
+  int status = -1;
+  std::string err;
+};
+
+inline std::filesystem::path ScratchDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("koopctl_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline std::string ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// `args` is appended to the binary's path as it is (quote paths with spaces yourself).
+inline CliResult RunCli(const std::string& args) {
+  // One file per process and call: ctest runs test cases in parallel processes.
+  static int calls = 0;
+  const auto err_file = std::filesystem::temp_directory_path() /
+                        ("koopctl_test_stderr_" + std::to_string(::getpid()) + "_" +
+                         std::to_string(calls++) + ".txt");
+  const std::string command = std::string(KOOPCTL_BINARY) + " " + args + " 2>" + err_file.string();
+  const int raw = std::system(command.c_str());
+  CliResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.err = ReadText(err_file);
+  std::filesystem::remove(err_file);
+  return r;
+}
+
+inline std::string SourcePath(const std::string& relative) {
+  return std::string(KOOPCTL_SOURCE_DIR) + "/" + relative;
+}
+
+}  // namespace koopctl::testing
