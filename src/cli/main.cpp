@@ -6,7 +6,9 @@
 
 #include <iostream>
 
+#include "koopctl/app/collect.hpp"
 #include "koopctl/app/commands.hpp"
+#include "koopctl/app/identify.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/version.hpp"
 
@@ -40,6 +42,25 @@ int main(int argc, char** argv) {
   sim->add_option("--set", simulate.overrides, "Override a problem key: path=value (value as JSON)");
   sim->add_option("--out", simulate.out, "Output folder")->required();
 
+  koopctl::app::CollectArgs collect;
+  auto* col = app.add_subcommand("collect", "Excite the plant per the problem's collect block; write training data");
+  col->add_option("problem", collect.problem, "Problem file (JSON) with a collect block")->required();
+  col->add_option("--set", collect.overrides, "Override a problem key: path=value (value as JSON)");
+  col->add_option("--out", collect.out, "Output CSV")->required();
+
+  koopctl::app::IdentifyArgs identify;
+  auto* idf = app.add_subcommand("identify", "Fit a Koopman model (DMD, EDMD, EDMDc) to trajectory CSVs");
+  idf->add_option("data", identify.data, "Trajectory CSV files")->required();
+  idf->add_option("--config", identify.config, "Identification config (JSON)")->required();
+  idf->add_option("--out", identify.out, "Output model (JSON)")->required();
+
+  koopctl::app::ValidateArgs validate;
+  auto* val = app.add_subcommand("validate", "N-step prediction error of a model on trajectory CSVs");
+  val->add_option("model", validate.model, "Model file (JSON)")->required();
+  val->add_option("data", validate.data, "Trajectory CSV files")->required();
+  val->add_option("--horizon", validate.horizon, "Prediction horizon N in samples")->check(CLI::PositiveNumber);
+  val->add_option("--out", validate.out, "Output report (JSON)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -51,6 +72,12 @@ int main(int argc, char** argv) {
     if (*sim) {
       simulate.controllers = SplitCommas(controllers);
       koopctl::app::Simulate(simulate);
+    } else if (*col) {
+      koopctl::app::Collect(collect);
+    } else if (*idf) {
+      koopctl::app::Identify(identify);
+    } else if (*val) {
+      koopctl::app::Validate(validate);
     }
   } catch (const koopctl::InputError& e) {
     std::cerr << e.what() << "\n";

@@ -1,4 +1,5 @@
 target_sources(koopctl PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/config.cpp
   ${CMAKE_CURRENT_LIST_DIR}/csv.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/error.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/error.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/multisine.cpp)

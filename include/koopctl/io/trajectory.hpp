@@ -3,9 +3,11 @@
 // controller's signals (e.g. `s1,s2`), one row every `stride` control samples, numbers as
 // shortest round-trip decimals so that the same run gives the same bytes.
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "koopctl/koopman/trajectories.hpp"
 #include "koopctl/sim/simulation.hpp"
 
 namespace koopctl::io {
@@ -24,5 +26,13 @@ class TrajectoryRecorder {
   long seen_ = 0, rows_ = 0;
   std::string body_;
 };
+
+/// Reads trajectory CSVs for identification: the named state and input columns (any order in the
+/// file), split into episodes by the optional integer `episode` column (each file starts new
+/// episodes). Within an episode time must increase with one uniform step, the same in every file
+/// (relative tolerance 1e-6). Errors name the file, line and column.
+koopman::Trajectories ReadTrajectories(const std::vector<std::filesystem::path>& files,
+                                       const std::vector<std::string>& state_names,
+                                       const std::vector<std::string>& input_names);
 
 }  // namespace koopctl::io

@@ -2,14 +2,14 @@
 // Torque disturbances d(t) added to the joint torques, functions of continuous time so that
 // adaptive integrators see them exactly.
 //  - none, constant, sine (amplitude, ω [rad/s], phase), step (value from time t_s on).
-//  - BandLimitedNoise: a seeded random multisine, Σ_j a_i cos(ω_j t + φ_ij) with n frequencies
-//    spread evenly over (0, bandwidth] and uniform random phases; each joint's amplitude a_i is
-//    chosen so that its standard deviation over time is `stddev_i`. Same seed, same signal.
+//  - BandLimitedNoise: a seeded random multisine (core/multisine.hpp) whose standard deviation
+//    over time is `stddev` per joint. Same seed, same signal.
 
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "koopctl/core/multisine.hpp"
 #include "koopctl/core/types.hpp"
 
 namespace koopctl::sim {
@@ -58,12 +58,10 @@ class BandLimitedNoise final : public Disturbance {
  public:
   /// bandwidth [rad/s] > 0, components >= 1, stddev >= 0 per joint.
   BandLimitedNoise(const Vec2& stddev, double bandwidth, int components, std::uint64_t seed);
-  Vec2 Eval(double t) const override;
+  Vec2 Eval(double t) const override { return signal_.Eval(t); }
 
  private:
-  std::vector<double> omega_;
-  std::vector<Vec2> phase_;
-  Vec2 amplitude_;
+  SeededMultisine signal_;
 };
 
 }  // namespace koopctl::sim

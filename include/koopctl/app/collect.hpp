@@ -1,0 +1,45 @@
+#pragma once
+// Data collection (`koopctl collect`, and the `collect` half of an inline KFOSMC model recipe).
+//
+// The problem's `collect` block (keys):
+//   episodes (int), samples (per episode), sample_time [s], seed,
+//   initial_state {q_min, q_max, dq_min, dq_max}   uniform draws per episode
+//   set_point {q_min, q_max}                        the stabilizer's target, uniform per episode
+//   stabilizer {kp, kd, gravity_compensation} | null
+//   excitation {type: multisine|chirp|prbs|random, amplitude, ...} (control/controllers/excitation.hpp)
+// Each episode is simulated on the problem's plant with the excitation torque held over each
+// sample (zero-order hold, so the recorded τ_k is exactly what acted on [t_k, t_k+1)); episode k
+// draws from the stream SubSeed(seed, k). The CSV follows the trajectory contract with an
+// `episode` column, t restarting at 0 in each episode, and the seed in a comment line.
+
+#include <filesystem>
+#include <string>
+
+#include "koopctl/core/config.hpp"
+#include "koopctl/koopman/trajectories.hpp"
+#include "koopctl/model/manipulator_plant.hpp"
+#include "koopctl/sim/simulation.hpp"
+
+namespace koopctl::app {
+
+struct CollectedData {
+  koopman::Trajectories data;  ///< states q1,q2,dq1,dq2; inputs tau1,tau2
+  std::string csv;
+  Json summary;                ///< episodes, samples, seed, sample_time
+};
+
+/// Reads and finishes `node` (a collect block). `integration` supplies the integrator settings.
+/// Throws InputError for a bad block, RunError if an episode diverges.
+CollectedData CollectData(const model::ManipulatorPlant& plant, ConfigNode& node,
+                          const sim::SimOptions& integration);
+
+struct CollectArgs {
+  std::filesystem::path problem;
+  std::vector<std::string> overrides;
+  std::filesystem::path out;  ///< the CSV to write
+};
+
+/// `koopctl collect`: writes the CSV atomically; returns the summary.
+Json Collect(const CollectArgs& args);
+
+}  // namespace koopctl::app

@@ -1,0 +1,112 @@
+#include "koopctl/control/controllers/excitation.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "koopctl/core/error.hpp"
+#include "koopctl/core/multisine.hpp"
+#include "koopctl/core/random.hpp"
+
+namespace koopctl::control {
+namespace {
+
+class Multisine final : public ExcitationSignal {
+ public:
+  Multisine(const Vec2& amplitude, double bandwidth, int components, std::uint64_t seed)
+      : signal_(amplitude, bandwidth, components, seed, "excitation") {}
+  Vec2 Eval(double t) const override { return signal_.Eval(t); }
+
+ private:
+  SeededMultisine signal_;  // std = amplitude
+};
+
+class Chirp final : public ExcitationSignal {
+ public:
+  Chirp(const Vec2& amplitude, double f0, double f1, double duration)
+      : amplitude_(amplitude), f0_(f0), f1_(f1), duration_(duration) {}
+  Vec2 Eval(double t) const override {
+    const double phase = 2 * std::numbers::pi * (f0_ * t + (f1_ - f0_) * t * t / (2 * duration_));
+    return amplitude_ * std::sin(phase);
+  }
+
+ private:
+  Vec2 amplitude_;
+  double f0_, f1_, duration_;
+};
+
+/// Piecewise-constant levels redrawn every `hold` seconds, drawn up front so Eval is a lookup.
+class HeldRandom final : public ExcitationSignal {
+ public:
+  HeldRandom(const Vec2& amplitude, double hold, double duration, bool binary, std::uint64_t seed)
+      : hold_(hold) {
+    Rng rng(seed);
+    const long n = static_cast<long>(std::ceil(duration / hold)) + 1;
+    for (long k = 0; k < n; ++k) {
+      Vec2 level;
+      for (int i = 0; i < 2; ++i) {
+        const double u = rng.Uniform();
+        level[i] = amplitude[i] * (binary ? (u < 0.5 ? -1.0 : 1.0) : 2 * u - 1);
+      }
+      levels_.push_back(level);
+    }
+  }
+  Vec2 Eval(double t) const override {
+    const long k = std::clamp<long>(static_cast<long>(std::floor(t / hold_)), 0,
+                                    static_cast<long>(levels_.size()) - 1);
+    return levels_[k];
+  }
+
+ private:
+  double hold_;
+  std::vector<Vec2> levels_;
+};
+
+}  // namespace
+
+std::unique_ptr<ExcitationSignal> MakeExcitation(ConfigNode& node, double duration,
+                                                 std::uint64_t seed) {
+  const std::string type = node.String("type", std::nullopt, {"multisine", "chirp", "prbs", "random"});
+  const Vec2 amplitude = node.Joint("amplitude", std::nullopt, Range::NonNegative());
+  std::unique_ptr<ExcitationSignal> signal;
+  if (type == "multisine") {
+    const double bandwidth = node.Number("bandwidth", 20.0, Range::Positive());
+    const long components = node.Integer("components", 16, Range::Closed(1, 10000));
+    signal = std::make_unique<Multisine>(amplitude, bandwidth, static_cast<int>(components), seed);
+  } else if (type == "chirp") {
+    const double f0 = node.Number("f0", 0.1, Range::NonNegative());
+    const double f1 = node.Number("f1", 5.0, Range::NonNegative());
+    signal = std::make_unique<Chirp>(amplitude, f0, f1, duration);
+  } else {
+    const double hold = node.Number("hold", 0.05, Range::Positive());
+    signal = std::make_unique<HeldRandom>(amplitude, hold, duration, type == "prbs", seed);
+  }
+  node.Finish();
+  return signal;
+}
+
+ExcitationController::ExcitationController(std::shared_ptr<const ExcitationSignal> signal,
+                                           std::optional<StabilizerParams> stabilizer,
+                                           Vec2 set_point,
+                                           std::shared_ptr<const model::ManipulatorPlant> plant)
+    : signal_(std::move(signal)),
+      stabilizer_(std::move(stabilizer)),
+      set_point_(set_point),
+      plant_(std::move(plant)) {
+  KOOPCTL_DEMAND(signal_ != nullptr);
+  KOOPCTL_DEMAND(!stabilizer_ || !stabilizer_->gravity_compensation || plant_ != nullptr);
+}
+
+Vec2 ExcitationController::Compute(const ControlInput& in) {
+  Vec2 tau = signal_->Eval(in.t);
+  if (stabilizer_) {
+    tau += stabilizer_->kp.cwiseProduct(set_point_ - in.q) - stabilizer_->kd.cwiseProduct(in.dq);
+    if (stabilizer_->gravity_compensation) tau += plant_->Gravity(in.q);
+  }
+  return tau;
+}
+
+std::unique_ptr<Controller> ExcitationController::Clone() const {
+  return std::make_unique<ExcitationController>(*this);
+}
+
+}  // namespace koopctl::control
