@@ -1,0 +1,45 @@
+#pragma once
+// Koopman identification from trajectory data: DMD, EDMD and EDMDc, closed form or Ceres.
+//
+// With regressors θ_k = [z_k; φ_k] (z_k = ψ(x̃_k), φ_k = [u_k, ψ_u(x_k) ⊗ u_k]) and targets z_{k+1},
+// for every snapshot pair inside an episode (from index delay() on), the fit is
+//
+//   [A B] = argmin Σ_k ρ(|z_{k+1} - [A B] θ_k|²) + λ |[A B]|²_F
+//
+// solved row by row (rows are independent problems sharing θ). ρ is the identity for the closed
+// form and the squared loss, Huber or Cauchy otherwise. DMD instead solves the unregularized
+// problem with the pseudo-inverse of the SVD of Θ truncated to the chosen rank (λ, if given,
+// becomes the Tikhonov filter s / (s² + λ)).
+//
+// Throws InputError for a bad config or data (naming source and key): too few snapshot pairs for
+// the regressors (counts given), a regressor matrix above max_memory_gib (estimate given), a config
+// that does not fit the data. Throws RunError if Ceres fails.
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "koopctl/koopman/config.hpp"
+#include "koopctl/koopman/model.hpp"
+#include "koopctl/koopman/trajectories.hpp"
+
+namespace koopctl::koopman {
+
+enum class IdentifyStatus { kConverged, kNoConvergence };
+
+struct IdentifyResult {
+  explicit IdentifyResult(KoopmanModel fitted) : model(std::move(fitted)) {}
+  KoopmanModel model;
+  IdentifyStatus status = IdentifyStatus::kConverged;
+  std::string message;   ///< one line, as Ceres's Summary::BriefReport()
+  long snapshots = 0;    ///< snapshot pairs used
+  int regressors = 0;    ///< p + q
+  double residual_rms = 0;       ///< sqrt(mean over pairs of |z_{k+1} - [A B] θ_k|²)
+  double condition_number = 0;   ///< of Θ (sqrt of that of Θ^T Θ)
+  int rank = 0;                  ///< numerical rank of Θ, or the DMD truncation rank
+  double seconds = 0;            ///< wall time of the fit
+};
+
+IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config);
+
+}  // namespace koopctl::koopman

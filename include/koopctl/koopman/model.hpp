@@ -1,0 +1,99 @@
+#pragma once
+// A Koopman model with inputs (EDMDc, Korda & Mezić 2018), bilinear in the input when the
+// dictionary has input_product terms:
+//
+//   z = ψ(x̃)                      lift, size p = lifted_dim()
+//   z+ = A z + B φ(x, u)           A: p x p, B: p x q, φ = [u, ψ_u(x) ⊗ u] (q = feature_dim())
+//   x = C z                        C: n x p, an exact selection when x is in the lift, else fitted
+//
+// Time delay: with a `delay` dictionary of d lags (delay() = d) the model acts on the augmented
+// state x̃ = [x_k, x_{k-1}, ..., x_{k-d}] (size n (d + 1) = augmented_dim()). Build it from a history
+// with AugmentState(). Without delay, x̃ = x. Input-lifted terms read only x_k (the leading n entries
+// of x̃), so StepLifted can re-evaluate them from x = C z.
+//
+// Sizes are checked with KOOPCTL_DEMAND (a LogicError on misuse). A model is copyable and
+// immutable; it is not safe to call from two threads at once (scratch buffers).
+
+#include <nlohmann/json.hpp>
+
+#include <complex>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "koopctl/core/types.hpp"
+#include "koopctl/koopman/dictionary.hpp"
+
+namespace koopctl::koopman {
+
+class ConcatenatedDictionary;
+
+class KoopmanModel {
+ public:
+  /// Builds a model from a *fitted* dictionary spec (a list of specs or a concatenation whose
+  /// fitted values are present: no data is consulted). Throws InputError on a bad spec or sizes.
+  KoopmanModel(std::string method, double dt, std::vector<std::string> state_names,
+               std::vector<std::string> input_names, const nlohmann::json& dictionary_spec, MatrixX A, MatrixX B,
+               MatrixX C, nlohmann::json fit = nlohmann::json::object(), const std::string& source = "model");
+
+  VectorX Lift(const VectorX& x_aug) const;                        ///< size p
+  VectorX InputFeatures(const VectorX& x, const VectorX& u) const;  ///< size q; reads x_k = x.head(n)
+  /// z+ = A z + B φ(C z, u).
+  VectorX StepLifted(const VectorX& z, const VectorX& u) const;
+  /// x_{k+1} = C (A ψ(x̃) + B φ(x_k, u)) from a measured (augmented) state.
+  VectorX PredictState(const VectorX& x_aug, const VectorX& u) const;
+  /// x_{k+1} = f0 + G u exactly (φ is linear in u): f0 = C A ψ(x̃) (n), G = C B ∂φ/∂u (n x m).
+  void AffineStep(const VectorX& x_aug, VectorX* f0, MatrixX* G) const;
+  /// x̃ from the last delay() + 1 rows of `history` (rows = samples, oldest first, n columns).
+  VectorX AugmentState(const MatrixX& history) const;
+
+  nlohmann::json ToJson() const;
+  static KoopmanModel FromJson(const nlohmann::json& json, const std::string& source);
+
+  const std::string& method() const { return method_; }
+  double dt() const { return dt_; }
+  int state_dim() const { return static_cast<int>(state_names_.size()); }
+  int input_dim() const { return static_cast<int>(input_names_.size()); }
+  int delay() const { return delay_; }
+  int augmented_dim() const { return state_dim() * (delay_ + 1); }
+  int lifted_dim() const { return static_cast<int>(A_.rows()); }
+  int feature_dim() const { return static_cast<int>(B_.cols()); }
+  const std::vector<std::string>& state_names() const { return state_names_; }
+  const std::vector<std::string>& input_names() const { return input_names_; }
+  std::vector<std::string> lifted_names() const;
+  const MatrixX& A() const { return A_; }
+  const MatrixX& B() const { return B_; }
+  const MatrixX& C() const { return C_; }
+  const std::vector<std::complex<double>>& eigenvalues() const { return eigenvalues_; }
+  /// Continuous-time generator: [[F, G], [0, 0]] = log([[A, B], [0, I]]) / dt, when it exists.
+  bool has_generator() const { return has_generator_; }
+  const MatrixX& F() const { return F_; }
+  const MatrixX& G() const { return G_; }
+  const std::string& generator_reason() const { return generator_reason_; }
+  const nlohmann::json& fit() const { return fit_; }
+  const nlohmann::json& dictionary_spec() const { return dictionary_spec_; }
+
+ private:
+  void ComputeSpectrumAndGenerator();
+
+  std::string method_;
+  double dt_;
+  std::vector<std::string> state_names_, input_names_;
+  nlohmann::json dictionary_spec_;
+  std::shared_ptr<const ConcatenatedDictionary> lift_, input_lift_;
+  int delay_ = 0;
+  MatrixX A_, B_, C_;
+  nlohmann::json fit_;
+  std::vector<std::complex<double>> eigenvalues_;
+  bool has_generator_ = false;
+  MatrixX F_, G_;
+  std::string generator_reason_;
+};
+
+/// Splits a spec (list or concatenation) into the state items and the input_product items, builds
+/// both without data. Used by the model and by Identify so both lift identically.
+void BuildModelDictionaries(const nlohmann::json& spec, const DictionaryContext& context,
+                            std::shared_ptr<const ConcatenatedDictionary>* lift,
+                            std::shared_ptr<const ConcatenatedDictionary>* input_lift);
+
+}  // namespace koopctl::koopman

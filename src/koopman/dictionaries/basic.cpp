@@ -1,0 +1,28 @@
+#include "koopctl/koopman/dictionaries/basic.hpp"
+
+#include <algorithm>
+
+#include "builders.hpp"
+
+namespace koopctl::koopman {
+
+void IdentityDictionary::DoLift(const double* x, const double*, double* out) const {
+  std::copy(x, x + state_dim(), out);
+}
+
+void ConstantDictionary::DoLift(const double*, const double*, double* out) const { out[0] = 1.0; }
+
+namespace internal {
+
+std::unique_ptr<Dictionary> BuildIdentity(const nlohmann::json& spec, const DictionaryContext& context) {
+  CheckKeys(spec, {"type"}, context.where);
+  return std::make_unique<IdentityDictionary>(context.state_names);
+}
+
+std::unique_ptr<Dictionary> BuildConstant(const nlohmann::json& spec, const DictionaryContext& context) {
+  CheckKeys(spec, {"type"}, context.where);
+  return std::make_unique<ConstantDictionary>(static_cast<int>(context.state_names.size()));
+}
+
+}  // namespace internal
+}  // namespace koopctl::koopman

@@ -1,0 +1,50 @@
+#include "koopctl/koopman/dictionaries/input_product.hpp"
+
+#include "koopctl/core/error.hpp"
+#include "builders.hpp"
+
+namespace koopctl::koopman {
+
+InputProductDictionary::InputProductDictionary(std::unique_ptr<ConcatenatedDictionary> inner,
+                                               std::vector<std::string> input_names)
+    : inner_(std::move(inner)), input_names_(std::move(input_names)), scratch_(inner_->size()) {
+  KOOPCTL_DEMAND(inner_->delay() == 0 && inner_->input_dim() == 0 && !input_names_.empty());
+}
+
+std::vector<std::string> InputProductDictionary::names() const {
+  std::vector<std::string> out;
+  for (const auto& psi : inner_->names())
+    for (const auto& u : input_names_) out.push_back(psi + "*" + u);
+  return out;
+}
+
+nlohmann::json InputProductDictionary::ToJson() const {
+  return {{"type", "input_product"}, {"dictionary", inner_->ToJson().at("items")}};
+}
+
+void InputProductDictionary::DoLift(const double* x, const double* u, double* out) const {
+  inner_->DoLift(x, u, scratch_.data());
+  const int m = input_dim();
+  for (int j = 0; j < inner_->size(); ++j)
+    for (int i = 0; i < m; ++i) out[j * m + i] = scratch_[j] * u[i];
+}
+
+namespace internal {
+
+std::unique_ptr<Dictionary> BuildInputProduct(const nlohmann::json& spec, const DictionaryContext& context) {
+  CheckKeys(spec, {"type", "dictionary"}, context.where);
+  KOOPCTL_THROW_UNLESS(!context.input_names.empty(),
+                       Join(context.where, "type") << ": input_product needs inputs, but `input` is empty");
+  KOOPCTL_THROW_UNLESS(spec.contains("dictionary"), Join(context.where, "dictionary") << ": missing");
+  DictionaryContext inner_context = context;
+  inner_context.where = Join(context.where, "dictionary");
+  auto inner = BuildList(spec.at("dictionary"), inner_context);
+  KOOPCTL_THROW_UNLESS(inner->size() > 0, Join(context.where, "dictionary") << ": expected a non-empty list");
+  KOOPCTL_THROW_UNLESS(inner->delay() == 0 && inner->input_dim() == 0,
+                       Join(context.where, "dictionary")
+                           << ": expected state dictionaries without delay or input_product inside input_product");
+  return std::make_unique<InputProductDictionary>(std::move(inner), context.input_names);
+}
+
+}  // namespace internal
+}  // namespace koopctl::koopman

@@ -1,0 +1,186 @@
+#include "koopctl/koopman/dictionaries/polynomial.hpp"
+
+#include <cmath>
+#include <map>
+
+#include "koopctl/core/error.hpp"
+#include "builders.hpp"
+
+namespace koopctl::koopman {
+namespace {
+
+constexpr double kMaxFunctions = 1e6;
+
+void Enumerate(int n, int remaining, int var, std::vector<int>& alpha, std::vector<std::vector<int>>& out) {
+  if (var == n) {
+    if (remaining == 0) out.push_back(alpha);
+    return;
+  }
+  for (int e = remaining; e >= 0; --e) {
+    alpha[var] = e;
+    Enumerate(n, remaining - e, var + 1, alpha, out);
+  }
+  alpha[var] = 0;
+}
+
+std::string MonomialName(const std::vector<int>& alpha, const std::vector<std::string>& names,
+                         const std::string& prefix) {
+  std::string s;
+  for (size_t i = 0; i < alpha.size(); ++i) {
+    if (alpha[i] == 0) continue;
+    if (!s.empty()) s += "*";
+    s += prefix.empty() ? names[i] : prefix + "(" + names[i] + ")";
+    if (alpha[i] > 1) s += "^" + std::to_string(alpha[i]);
+  }
+  return s;
+}
+
+
+}  // namespace
+
+double CountMultiIndices(int n, int degree) {
+  // C(n + d, d) - 1 in floating point so that a huge request is measured, not overflowed.
+  double c = 1;
+  for (int k = 1; k <= degree; ++k) c = c * (n + k) / k;
+  return c - 1;
+}
+
+std::vector<std::vector<int>> EnumerateMultiIndices(int n, int degree) {
+  std::vector<std::vector<int>> out;
+  std::vector<int> alpha(n, 0);
+  for (int total = 1; total <= degree; ++total) Enumerate(n, total, 0, alpha, out);
+  return out;
+}
+
+MonomialDictionary::MonomialDictionary(std::vector<std::string> state_names, int degree)
+    : state_names_(std::move(state_names)), degree_(degree) {
+  const int n = state_dim();
+  alphas_ = EnumerateMultiIndices(n, degree_);
+  std::map<std::vector<int>, int> index;
+  for (size_t j = 0; j < alphas_.size(); ++j) index[alphas_[j]] = static_cast<int>(j);
+  for (const auto& alpha : alphas_) {
+    int v = 0;
+    while (alpha[v] == 0) ++v;
+    std::vector<int> parent = alpha;
+    --parent[v];
+    int total = 0;
+    for (int e : parent) total += e;
+    parent_.push_back(total == 0 ? -1 : index.at(parent));
+    variable_.push_back(v);
+  }
+}
+
+std::vector<std::string> MonomialDictionary::names() const {
+  std::vector<std::string> out;
+  for (const auto& alpha : alphas_) out.push_back(MonomialName(alpha, state_names_, ""));
+  return out;
+}
+
+int MonomialDictionary::StateIndex(int i) const {
+  // Degree-1 monomials come first in graded order, x_0 first.
+  return i < state_dim() ? i : -1;
+}
+
+void MonomialDictionary::DoLift(const double* x, const double*, double* out) const {
+  // Graded order puts every parent before its child.
+  for (size_t j = 0; j < parent_.size(); ++j)
+    out[j] = (parent_[j] < 0 ? 1.0 : out[parent_[j]]) * x[variable_[j]];
+}
+
+HermiteDictionary::HermiteDictionary(std::vector<std::string> state_names, int degree, VectorX mean, VectorX std)
+    : state_names_(std::move(state_names)), degree_(degree), mean_(std::move(mean)), std_(std::move(std)) {
+  KOOPCTL_DEMAND(mean_.size() == state_dim() && std_.size() == state_dim());
+  alphas_ = EnumerateMultiIndices(state_dim(), degree_);
+}
+
+std::vector<std::string> HermiteDictionary::names() const {
+  std::vector<std::string> out;
+  for (const auto& alpha : alphas_) {
+    std::string s;
+    for (size_t i = 0; i < alpha.size(); ++i) {
+      if (alpha[i] == 0) continue;
+      if (!s.empty()) s += "*";
+      s += "He" + std::to_string(alpha[i]) + "(" + state_names_[i] + ")";
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+nlohmann::json HermiteDictionary::ToJson() const {
+  return {{"type", "hermite"}, {"degree", degree_}, {"mean", internal::VectorToJson(mean_)},
+          {"std", internal::VectorToJson(std_)}};
+}
+
+void HermiteDictionary::DoLift(const double* x, const double*, double* out) const {
+  const int n = state_dim(), d = degree_;
+  // He_k(ξ_i) for k = 0..d, by the three-term recurrence He_{k+1} = ξ He_k - k He_{k-1}.
+  thread_local std::vector<double> table;
+  table.assign(static_cast<size_t>(n) * (d + 1), 0.0);
+  for (int i = 0; i < n; ++i) {
+    const double xi = (x[i] - mean_[i]) / std_[i];
+    double* h = table.data() + static_cast<size_t>(i) * (d + 1);
+    h[0] = 1.0;
+    if (d >= 1) h[1] = xi;
+    for (int k = 1; k < d; ++k) h[k + 1] = xi * h[k] - k * h[k - 1];
+  }
+  for (size_t j = 0; j < alphas_.size(); ++j) {
+    double p = 1.0;
+    for (int i = 0; i < n; ++i) p *= table[static_cast<size_t>(i) * (d + 1) + alphas_[j][i]];
+    out[j] = p;
+  }
+}
+
+namespace internal {
+namespace {
+
+int Degree(const nlohmann::json& spec, const DictionaryContext& context) {
+  const int degree = GetInt(spec, "degree", context.where);
+  KOOPCTL_THROW_UNLESS(degree >= 1 && degree <= 50,
+                       Join(context.where, "degree") << ": expected an integer in [1, 50], got " << degree);
+  const double count = CountMultiIndices(static_cast<int>(context.state_names.size()), degree);
+  KOOPCTL_THROW_UNLESS(count <= kMaxFunctions, Join(context.where, "degree")
+                                                   << ": degree " << degree << " of " << context.state_names.size()
+                                                   << " states gives " << count << " functions, more than "
+                                                   << kMaxFunctions);
+  return degree;
+}
+
+}  // namespace
+
+std::unique_ptr<Dictionary> BuildMonomials(const nlohmann::json& spec, const DictionaryContext& context) {
+  CheckKeys(spec, {"type", "degree"}, context.where);
+  return std::make_unique<MonomialDictionary>(context.state_names, Degree(spec, context));
+}
+
+std::unique_ptr<Dictionary> BuildHermite(const nlohmann::json& spec, const DictionaryContext& context) {
+  CheckKeys(spec, {"type", "degree", "mean", "std"}, context.where);
+  const int degree = Degree(spec, context);
+  const long n = static_cast<long>(context.state_names.size());
+  VectorX mean, std;
+  KOOPCTL_THROW_UNLESS(spec.contains("mean") == spec.contains("std"),
+                       Join(context.where, spec.contains("mean") ? "std" : "mean")
+                           << ": give both mean and std, or neither (then they are fitted)");
+  if (spec.contains("mean")) {
+    mean = VectorFromJson(spec.at("mean"), Join(context.where, "mean"));
+    std = VectorFromJson(spec.at("std"), Join(context.where, "std"));
+  } else {
+    const MatrixX all = StackedData(context, context.where, "mean/std");
+    mean = all.colwise().mean().transpose();
+    std = ((all.rowwise() - mean.transpose()).colwise().squaredNorm() / static_cast<double>(all.rows()))
+              .cwiseSqrt()
+              .transpose();
+    // A constant state would divide by zero; its Hermite terms are then constants of ξ = x - mean.
+    for (long i = 0; i < n; ++i)
+      if (!(std[i] > 0)) std[i] = 1.0;
+  }
+  KOOPCTL_THROW_UNLESS(mean.size() == n, Join(context.where, "mean") << ": expected " << n << " numbers, got "
+                                                                     << mean.size());
+  KOOPCTL_THROW_UNLESS(std.size() == n && (std.array() > 0).all(),
+                       Join(context.where, "std") << ": expected " << n << " positive numbers, got "
+                                                  << spec.value("std", nlohmann::json()).dump());
+  return std::make_unique<HermiteDictionary>(context.state_names, degree, mean, std);
+}
+
+}  // namespace internal
+}  // namespace koopctl::koopman

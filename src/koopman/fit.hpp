@@ -1,0 +1,43 @@
+#pragma once
+// Internal: the fits behind Identify(). Data layout: one matrix per episode, `features[e]` of size
+// (p + q) x T_e whose column k is θ at the k-th usable sample (z = ψ(x̃) in rows 0..p-1, φ below).
+// Snapshot pair k of episode e is (regressors = column k, target = rows 0..p-1 of column k + 1),
+// so pairs never cross episodes. Every fit returns W = [A B]^T, (p + q) x p.
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "koopctl/core/types.hpp"
+#include "koopctl/koopman/config.hpp"
+
+namespace koopctl::koopman::internal {
+
+struct Snapshots {
+  std::vector<MatrixX> features;
+  int p = 0;        ///< lift size (targets)
+  int q = 0;        ///< input-feature size
+  long pairs = 0;   ///< snapshot pairs over all episodes
+  int regressors() const { return p + q; }
+};
+
+struct FitOutput {
+  MatrixX W;                 ///< (p + q) x p
+  bool converged = true;
+  int rank = 0;
+  std::string message;
+  nlohmann::json summary = nlohmann::json::object();
+};
+
+/// Θ^T Θ (lower triangle filled too) and Θ^T Y summed over episodes.
+void NormalEquations(const Snapshots& s, MatrixX* gram, MatrixX* cross);
+
+FitOutput FitClosedForm(const Snapshots& s, const MatrixX& gram, const MatrixX& cross, const IdentifyConfig& config);
+FitOutput FitCeres(const Snapshots& s, const IdentifyConfig& config);
+FitOutput FitDmd(const Snapshots& s, const IdentifyConfig& config);
+
+/// Rank chosen from singular values s (descending) for an N x R matrix, per config.rank_*.
+int ChooseRank(const VectorX& singular_values, long rows, long cols, const IdentifyConfig& config);
+
+}  // namespace koopctl::koopman::internal

@@ -1,0 +1,167 @@
+// Closed-form ridge / STLS fits and the DMD fit (truncated SVD).
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+
+#include "fit.hpp"
+#include "koopctl/core/error.hpp"
+
+namespace koopctl::koopman::internal {
+namespace {
+
+// Stacks all pairs: Θ (pairs x R) and Y (pairs x p), for the QR and SVD routes.
+void Stack(const Snapshots& s, MatrixX* theta, MatrixX* y) {
+  theta->resize(s.pairs, s.regressors());
+  y->resize(s.pairs, s.p);
+  long row = 0;
+  for (const auto& f : s.features) {
+    const long t = f.cols() - 1;
+    if (t <= 0) continue;
+    theta->middleRows(row, t) = f.leftCols(t).transpose();
+    y->middleRows(row, t) = f.block(0, 1, s.p, t).transpose();
+    row += t;
+  }
+}
+
+// Ridge solve (G + λI) W = H by LDLT; the LDLT of a semidefinite matrix tolerates λ = 0 with an
+// exactly rank-deficient G no better than any normal-equation method: use qr or a λ > 0 then.
+MatrixX RidgeSolve(const MatrixX& gram, const MatrixX& cross, double lambda) {
+  MatrixX g = gram;
+  g.diagonal().array() += lambda;
+  Eigen::LDLT<MatrixX> ldlt(g);
+  KOOPCTL_DEMAND(ldlt.info() == Eigen::Success);
+  return ldlt.solve(cross);
+}
+
+}  // namespace
+
+void NormalEquations(const Snapshots& s, MatrixX* gram, MatrixX* cross) {
+  const int r = s.regressors();
+  gram->setZero(r, r);
+  cross->setZero(r, s.p);
+  for (const auto& f : s.features) {
+    const long t = f.cols() - 1;
+    if (t <= 0) continue;
+    // rankUpdate computes one triangle: half the flops of Θ^T Θ.
+    gram->selfadjointView<Eigen::Lower>().rankUpdate(f.leftCols(t));
+    cross->noalias() += f.leftCols(t) * f.block(0, 1, s.p, t).transpose();
+  }
+  *gram = gram->selfadjointView<Eigen::Lower>();
+}
+
+FitOutput FitClosedForm(const Snapshots& s, const MatrixX& gram, const MatrixX& cross, const IdentifyConfig& config) {
+  FitOutput out;
+  if (config.factorization == "qr") {
+    MatrixX theta, y;
+    Stack(s, &theta, &y);
+    if (config.lambda > 0) {
+      // Ridge as extra rows sqrt(λ) I with zero targets.
+      const long r = s.regressors();
+      theta.conservativeResize(theta.rows() + r, Eigen::NoChange);
+      y.conservativeResize(y.rows() + r, Eigen::NoChange);
+      theta.bottomRows(r) = std::sqrt(config.lambda) * MatrixX::Identity(r, r);
+      y.bottomRows(r).setZero();
+    }
+    Eigen::ColPivHouseholderQR<MatrixX> qr(theta);
+    out.W = qr.solve(y);
+    out.rank = static_cast<int>(qr.rank());
+    out.message = "column-pivoting QR of the stacked regressors";
+  } else {
+    out.W = RidgeSolve(gram, cross, config.lambda);
+    out.message = "LDLT of the normal equations";
+  }
+  if (config.regularization == RegularizationType::kStls) {
+    // Sequential thresholded least squares (Brunton et al. 2016), row by row on the normal
+    // equations: drop |w| < threshold, refit the rest, until the support stops changing.
+    int iterations_used = 0;
+    for (int j = 0; j < s.p; ++j) {
+      std::vector<int> support(s.regressors());
+      for (int i = 0; i < s.regressors(); ++i) support[i] = i;
+      VectorX w = out.W.col(j);
+      for (int it = 0; it < config.stls_iterations; ++it) {
+        std::vector<int> keep;
+        for (int i : support)
+          if (std::abs(w[i]) >= config.threshold) keep.push_back(i);
+        if (keep.size() == support.size() && it > 0) break;
+        support = keep;
+        w.setZero();
+        if (support.empty()) break;
+        const long k = static_cast<long>(support.size());
+        MatrixX gs(k, k);
+        VectorX hs(k);
+        for (long a = 0; a < k; ++a) {
+          hs[a] = cross(support[a], j);
+          for (long b = 0; b < k; ++b) gs(a, b) = gram(support[a], support[b]);
+        }
+        gs.diagonal().array() += config.lambda;
+        const VectorX ws = gs.ldlt().solve(hs);
+        for (long a = 0; a < k; ++a) w[support[a]] = ws[a];
+        iterations_used = std::max(iterations_used, it + 1);
+      }
+      out.W.col(j) = w;
+    }
+    const long nonzero = (out.W.array() != 0).count();
+    out.message += ", then STLS (" + std::to_string(nonzero) + " of " + std::to_string(out.W.size()) +
+                   " coefficients kept)";
+    out.summary["stls_nonzero"] = nonzero;
+    out.summary["stls_iterations"] = iterations_used;
+  }
+  out.summary["factorization"] = config.factorization;
+  return out;
+}
+
+int ChooseRank(const VectorX& sv, long rows, long cols, const IdentifyConfig& config) {
+  const int full = static_cast<int>(sv.size());
+  switch (config.rank_type) {
+    case RankType::kFull: {
+      // Numerical rank, as LAPACK's default threshold.
+      const double tol = sv.size() ? sv[0] * std::max(rows, cols) * 1e-16 * 2 : 0;
+      return std::max(1, static_cast<int>((sv.array() > tol).count()));
+    }
+    case RankType::kInteger: return std::min(config.rank, full);
+    case RankType::kEnergy: {
+      const double total = sv.squaredNorm();
+      double acc = 0;
+      for (int r = 0; r < full; ++r) {
+        acc += sv[r] * sv[r];
+        if (acc >= config.energy * total) return r + 1;
+      }
+      return full;
+    }
+    case RankType::kOptimal: {
+      // Gavish & Donoho (2014), unknown noise level: τ = ω(β) median(σ), with the cubic fit
+      // ω(β) ≈ 0.56β³ - 0.95β² + 1.82β + 1.43 of their eq. (5), β = aspect ratio <= 1.
+      const double beta = static_cast<double>(std::min(rows, cols)) / std::max(rows, cols);
+      const double omega = 0.56 * beta * beta * beta - 0.95 * beta * beta + 1.82 * beta + 1.43;
+      std::vector<double> sorted(sv.data(), sv.data() + sv.size());
+      std::sort(sorted.begin(), sorted.end());
+      const size_t mid = sorted.size() / 2;
+      const double median = sorted.size() % 2 ? sorted[mid] : 0.5 * (sorted[mid - 1] + sorted[mid]);
+      return std::max(1, static_cast<int>((sv.array() > omega * median).count()));
+    }
+  }
+  return full;
+}
+
+FitOutput FitDmd(const Snapshots& s, const IdentifyConfig& config) {
+  MatrixX theta, y;
+  Stack(s, &theta, &y);
+  Eigen::BDCSVD<MatrixX> svd(theta, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const VectorX& sv = svd.singularValues();
+  const int r = ChooseRank(sv, theta.rows(), theta.cols(), config);
+  // W = V_r diag(s / (s² + λ)) U_r^T Y: the truncated pseudo-inverse (λ = 0) or its Tikhonov filter.
+  VectorX filter(r);
+  for (int i = 0; i < r; ++i) filter[i] = sv[i] > 0 ? sv[i] / (sv[i] * sv[i] + config.lambda) : 0.0;
+  FitOutput out;
+  out.W = svd.matrixV().leftCols(r) * filter.asDiagonal() * (svd.matrixU().leftCols(r).transpose() * y);
+  out.rank = r;
+  out.message = "truncated SVD, rank " + std::to_string(r) + " of " + std::to_string(sv.size());
+  std::vector<double> values(sv.data(), sv.data() + sv.size());
+  out.summary["singular_values"] = values;
+  return out;
+}
+
+}  // namespace koopctl::koopman::internal
