@@ -86,7 +86,9 @@ void IdentifyConfig::Validate() const {
                        s << ": input: method edmd has no input (use edmdc), got " << input->size() << " names");
 }
 
-IdentifyConfig IdentifyConfig::FromJson(const nlohmann::json& json, const std::string& source) {
+IdentifyConfig IdentifyConfig::FromJson(const nlohmann::json& json_in, const std::string& source) {
+  // An empty file or `null` means every default.
+  const nlohmann::json json = json_in.is_null() ? nlohmann::json::object() : json_in;
   IdentifyConfig c;
   c.source = source;
   const std::string where = source + ": ";
@@ -138,7 +140,7 @@ IdentifyConfig IdentifyConfig::FromJson(const nlohmann::json& json, const std::s
     }
   }
   if (json.contains("seed")) {
-    KOOPCTL_THROW_UNLESS(json.at("seed").is_number_unsigned(),
+    KOOPCTL_THROW_UNLESS(json.at("seed").is_number_integer() && json.at("seed").get<long long>() >= 0,
                          where << "seed: expected an unsigned integer, got " << json.at("seed").dump());
     c.seed = json.at("seed").get<std::uint64_t>();
   }

@@ -23,7 +23,9 @@ int EditDistance(const std::string& a, const std::string& b) {
 
 void CheckKeys(const nlohmann::json& object, const std::vector<std::string>& allowed,
                const std::string& where) {
-  KOOPCTL_THROW_UNLESS(object.is_object(), where << ": expected an object, got " << object.dump());
+  std::string at = where;
+  while (!at.empty() && (at.back() == ' ' || at.back() == ':')) at.pop_back();
+  KOOPCTL_THROW_UNLESS(object.is_object(), at << ": expected an object, got " << object.dump().substr(0, 80));
   for (const auto& item : object.items()) {
     if (std::find(allowed.begin(), allowed.end(), item.key()) != allowed.end()) continue;
     std::string best;
