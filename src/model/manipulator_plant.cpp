@@ -8,11 +8,19 @@
 
 namespace koopctl::model {
 
+DynamicsTerms ManipulatorPlant::Terms(const Vec2& q, const Vec2& dq) const {
+  return {MassMatrix(q), Bias(q, dq), Gravity(q)};
+}
+
 Vec2 ManipulatorPlant::Friction(const Vec2& dq) const {
   Vec2 f;
   for (int i = 0; i < 2; ++i) {
-    f[i] = friction_.viscous[i] * dq[i] +
-           friction_.coulomb[i] * std::tanh(dq[i] / friction_.smoothing_velocity);
+    f[i] = friction_.viscous[i] * dq[i];
+    // Without Coulomb friction the tanh term is 0 · tanh(..) = 0: skip the libm call, which the
+    // inner loop would otherwise pay 10 times per control step.
+    if (friction_.coulomb[i] != 0) {
+      f[i] += friction_.coulomb[i] * std::tanh(dq[i] / friction_.smoothing_velocity);
+    }
   }
   return f;
 }
@@ -24,13 +32,15 @@ Vec2 ManipulatorPlant::Saturate(const Vec2& tau) const {
 
 Vec2 ManipulatorPlant::Acceleration(const Vec2& q, const Vec2& dq, const Vec2& tau,
                                     const Vec2& d) const {
-  const Vec2 rhs = Saturate(tau) + d - Bias(q, dq) - Gravity(q) - Friction(dq);
+  const DynamicsTerms t = Terms(q, dq);
+  const Vec2 rhs = Saturate(tau) + d - t.h - t.G - Friction(dq);
   // M is 2x2 symmetric positive definite: the closed-form inverse is exact and allocation-free.
-  return MassMatrix(q).inverse() * rhs;
+  return t.M.inverse() * rhs;
 }
 
 Vec2 ManipulatorPlant::InverseDynamics(const Vec2& q, const Vec2& dq, const Vec2& ddq) const {
-  return MassMatrix(q) * ddq + Bias(q, dq) + Gravity(q) + Friction(dq);
+  const DynamicsTerms t = Terms(q, dq);
+  return t.M * ddq + t.h + t.G + Friction(dq);
 }
 
 void ManipulatorPlant::set_friction(const FrictionParams& friction) {

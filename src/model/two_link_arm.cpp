@@ -21,9 +21,11 @@ void TwoLinkArmParams::Validate(const std::string& where) const {
 
 TwoLinkArm::TwoLinkArm(const TwoLinkArmParams& params) : params_(params) { params_.Validate(); }
 
-Mat2 TwoLinkArm::MassMatrix(const Vec2& q) const {
-  const auto& p = params_;
-  const double c2 = std::cos(q[1]);
+namespace {
+
+// The formulas of the file comment, written once on precomputed trigonometry so that the single
+// calls and Terms() give the same bits.
+Mat2 MassMatrixAt(const TwoLinkArmParams& p, double c2) {
   const double m22 = p.m2 * p.l2 * p.l2;
   const double m12 = m22 + p.m2 * p.l1 * p.l2 * c2;
   Mat2 M;
@@ -31,19 +33,35 @@ Mat2 TwoLinkArm::MassMatrix(const Vec2& q) const {
   return M;
 }
 
-Vec2 TwoLinkArm::Bias(const Vec2& q, const Vec2& dq) const {
-  const double a = params_.m2 * params_.l1 * params_.l2 * std::sin(q[1]);
+Vec2 BiasAt(const TwoLinkArmParams& p, double s2, const Vec2& dq) {
+  const double a = p.m2 * p.l1 * p.l2 * s2;
   const double h1 = -a * (2 * dq[0] * dq[1] + dq[1] * dq[1]);
-  const double h2 = params_.coriolis == CoriolisForm::kLagrange ? a * dq[0] * dq[0]     // Lagrangian
-                                                                 : -a * dq[0] * dq[1];  // Appendix A
+  const double h2 = p.coriolis == CoriolisForm::kLagrange ? a * dq[0] * dq[0]     // Lagrangian
+                                                          : -a * dq[0] * dq[1];  // Appendix A
   return {h1, h2};
 }
 
+Vec2 GravityAt(const TwoLinkArmParams& p, double s1, double s12) {
+  return {-(p.m1 + p.m2) * p.g * p.l1 * s1 - p.m2 * p.g * p.l2 * s12, -p.m2 * p.g * p.l2 * s12};
+}
+
+}  // namespace
+
+Mat2 TwoLinkArm::MassMatrix(const Vec2& q) const { return MassMatrixAt(params_, std::cos(q[1])); }
+
+Vec2 TwoLinkArm::Bias(const Vec2& q, const Vec2& dq) const {
+  return BiasAt(params_, std::sin(q[1]), dq);
+}
+
 Vec2 TwoLinkArm::Gravity(const Vec2& q) const {
-  const auto& p = params_;
-  const double s12 = std::sin(q[0] + q[1]);
-  return {-(p.m1 + p.m2) * p.g * p.l1 * std::sin(q[0]) - p.m2 * p.g * p.l2 * s12,
-          -p.m2 * p.g * p.l2 * s12};
+  return GravityAt(params_, std::sin(q[0]), std::sin(q[0] + q[1]));
+}
+
+DynamicsTerms TwoLinkArm::Terms(const Vec2& q, const Vec2& dq) const {
+  // sin and cos of q2 side by side: the compiler turns them into one sincos.
+  const double s2 = std::sin(q[1]), c2 = std::cos(q[1]);
+  return {MassMatrixAt(params_, c2), BiasAt(params_, s2, dq),
+          GravityAt(params_, std::sin(q[0]), std::sin(q[0] + q[1]))};
 }
 
 double TwoLinkArm::Energy(const Vec2& q, const Vec2& dq) const {

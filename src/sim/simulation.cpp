@@ -74,6 +74,8 @@ SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& co
   DormandPrinceState dopri;
   const DormandPrinceOptions dopri_options{options.rtol, options.atol, 1e-12, 100'000'000};
 
+  // Most runs have no disturbance: skip its virtual call at every RK4 stage (Eval would return 0).
+  const bool disturbed = dynamic_cast<const NoDisturbance*>(&disturbance) == nullptr;
   Vec2 tau = Vec2::Zero();
   for (long k = 0; k <= n; ++k) {
     // t_k = k T (not accumulated, so that the grid does not drift).
@@ -99,7 +101,8 @@ SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& co
     const auto f = [&](double s, const Vec4& y) {
       Vec4 dy;
       dy.head<2>() = y.tail<2>();
-      dy.tail<2>() = plant.Acceleration(y.head<2>(), y.tail<2>(), tau, disturbance.Eval(s));
+      dy.tail<2>() = plant.Acceleration(y.head<2>(), y.tail<2>(), tau,
+                                        disturbed ? disturbance.Eval(s) : Vec2::Zero());
       return dy;
     };
     const double t_next = static_cast<double>(k + 1) * T;

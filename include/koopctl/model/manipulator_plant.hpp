@@ -22,6 +22,12 @@ struct FrictionParams {
   double smoothing_velocity = 1e-3;  ///< v_s [rad/s] of tanh(q̇ / v_s), > 0
 };
 
+/// M(q), h(q, q̇) and G(q) at one state (see ManipulatorPlant::Terms).
+struct DynamicsTerms {
+  Mat2 M;
+  Vec2 h, G;
+};
+
 class ManipulatorPlant {
  public:
   virtual ~ManipulatorPlant() = default;
@@ -33,6 +39,9 @@ class ManipulatorPlant {
   /// Kinetic plus potential energy [J], for conservation checks.
   virtual double Energy(const Vec2& q, const Vec2& dq) const = 0;
   virtual std::unique_ptr<ManipulatorPlant> Clone() const = 0;
+  /// M, h and G together, bit-identical to the three calls above. The inner loop needs all three
+  /// at every RK4 stage; an override can then share their trigonometry. The default calls them.
+  virtual DynamicsTerms Terms(const Vec2& q, const Vec2& dq) const;
 
   Vec2 Friction(const Vec2& dq) const;
   /// Clamps each joint to ±torque_limit (identity without a limit).

@@ -38,6 +38,8 @@ class TwoLinkArm final : public ManipulatorPlant {
   Vec2 Gravity(const Vec2& q) const override;
   double Energy(const Vec2& q, const Vec2& dq) const override;
   std::unique_ptr<ManipulatorPlant> Clone() const override;
+  /// One sincos(q2), sin(q1), sin(q1 + q2) instead of four separate calls.
+  DynamicsTerms Terms(const Vec2& q, const Vec2& dq) const override;
 
   const TwoLinkArmParams& params() const { return params_; }
 
