@@ -1,6 +1,5 @@
 #include "koopctl/fractional/fast_operator.hpp"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 
@@ -8,6 +7,37 @@
 #include "koopctl/fractional/exact_operator.hpp"
 
 namespace koopctl::fractional {
+namespace {
+
+constexpr int kLanes = FastOperator::kLanes;
+
+// Σ_j U_j after U_j += rho_j leaving - sigma_j U_j, and Σ_k w_k x_k over the window, for one
+// channel: the whole cost of a push. U - sigma U rather than r U: sigma = 1 - r is exact where
+// r ≈ 1 would have lost its digits, and the steady state U = rho g / sigma is then reproduced to
+// rounding. kLanes partial sums keep the adds independent (one running sum would wait on each
+// add's latency) and fix the summation order. Cloned for AVX2 (4 doubles per instruction) with a
+// portable fallback picked at load time; neither clone may contract to FMA, so both do the same
+// IEEE operations in the same order and give the same bits.
+__attribute__((target_clones("avx2", "default"), optimize("fp-contract=off"))) double
+PushChannel(double* u, const double* sigma, const double* rho, std::size_t J, double leaving,
+            const double* w, const double* x) {
+  double tail[kLanes] = {};
+  for (std::size_t j = 0; j < J; j += kLanes) {
+    for (int l = 0; l < kLanes; ++l) {
+      const double v = u[j + l] + (rho[j + l] * leaving - sigma[j + l] * u[j + l]);
+      u[j + l] = v;
+      tail[l] += v;
+    }
+  }
+  double window[kLanes] = {};
+  for (int k = 0; k < FastOperator::kWindow; k += kLanes) {
+    for (int l = 0; l < kLanes; ++l) window[l] += w[k + l] * x[k + l];
+  }
+  return ((window[0] + window[1]) + (window[2] + window[3])) +
+         ((tail[0] + tail[1]) + (tail[2] + tail[3]));
+}
+
+}  // namespace
 
 FastOperator::FastOperator(double order, double h, int channels, Form form, double tolerance,
                            long max_samples)
@@ -20,17 +50,22 @@ FastOperator::FastOperator(double order, double h, int channels, Form form, doub
   w.Extend(kWindow);
   window_weights_.assign(w.values().rbegin(), w.values().rend());
   ring_.assign(static_cast<std::size_t>(2 * kWindow) * channels_, 0.0);
-  state_.assign(soe_->rho.size() * channels_, 0.0);
+  // Padded to a multiple of kLanes with sigma = rho = 0: such a state stays 0 and adds nothing,
+  // and the push loop needs no remainder.
+  const std::size_t J = soe_->rho.size();
+  const std::size_t padded = (J + kLanes - 1) / kLanes * kLanes;
+  sigma_.assign(padded, 0.0);
+  rho_.assign(padded, 0.0);
+  std::copy(soe_->sigma.begin(), soe_->sigma.end(), sigma_.begin());
+  std::copy(soe_->rho.begin(), soe_->rho.end(), rho_.begin());
+  state_.assign(padded * channels_, 0.0);
   initial_.assign(channels_, 0.0);
 }
 
 void FastOperator::Push(std::span<const double> f, std::span<double> out) {
   internal::CheckPush(f, out, channels_, n_);
   if (n_ == 0) std::copy(f.begin(), f.end(), initial_.begin());
-  const Eigen::Index J = static_cast<Eigen::Index>(soe_->rho.size());
-  const Eigen::Map<const Eigen::ArrayXd> sigma(soe_->sigma.data(), J);
-  const Eigen::Map<const Eigen::ArrayXd> rho(soe_->rho.data(), J);
-  const Eigen::Map<const Eigen::VectorXd> w(window_weights_.data(), kWindow);
+  const std::size_t J = sigma_.size();
   const long p = n_ % kWindow;
   for (int c = 0; c < channels_; ++c) {
     double* ring = ring_.data() + 2 * kWindow * c;
@@ -39,12 +74,8 @@ void FastOperator::Push(std::span<const double> f, std::span<double> out) {
     const double g = subtract_initial_ ? f[c] - initial_[c] : f[c];
     ring[p] = g;
     ring[p + kWindow] = g;  // mirror: ring[p+1 .. p+K0] is g_{n-K0+1}, ..., g_n, contiguous
-    Eigen::Map<Eigen::ArrayXd> u(state_.data() + J * c, J);
-    // U - sigma U rather than r U: sigma = 1 - r is exact where r ≈ 1 would have lost its digits,
-    // and the steady state U = rho g / sigma is then reproduced to rounding.
-    u += rho * leaving - sigma * u;
-    const double window = w.dot(Eigen::Map<const Eigen::VectorXd>(ring + p + 1, kWindow));
-    out[c] = scale_ * (window + u.sum());
+    out[c] = scale_ * PushChannel(state_.data() + J * c, sigma_.data(), rho_.data(), J, leaving,
+                                  window_weights_.data(), ring + p + 1);
   }
   ++n_;
 }

@@ -27,6 +27,8 @@ namespace koopctl::fractional {
 class FastOperator final : public FractionalOperator {
  public:
   static constexpr int kWindow = 32;
+  /// Tail states are updated and summed in groups of kLanes (see Push).
+  static constexpr int kLanes = 4;
 
   /// Throws InputError unless 0 < |order| < 1, h > 0, channels >= 1, and the weights can be
   /// compressed to `tolerance` over `max_samples`.
@@ -58,7 +60,9 @@ class FastOperator final : public FractionalOperator {
   double scale_;  // h^(-a)
   std::vector<double> window_weights_;  // w_{K0-1}, ..., w_0 (reversed, see Push)
   long n_ = 0;
-  // Data: per channel a mirrored ring of 2 K0 samples and J tail states.
+  // The compression's sigma and rho, zero-padded to a multiple of kLanes.
+  std::vector<double> sigma_, rho_;
+  // Data: per channel a mirrored ring of 2 K0 samples and the (padded) tail states.
   std::vector<double> ring_;
   std::vector<double> state_;
   std::vector<double> initial_;
