@@ -2,7 +2,7 @@
 // The one factory that builds every controller from its problem-file block. Types (contract):
 //   "pid"    kp, ki, kd (number or [2]), output "torque"|"acceleration", integral_limit, model
 //   "fosmc"  alpha, beta, kr (number or [2]), mu, variant "corrected"|"paper",
-//            fractional {method "exact"|"fast", tolerance, form}, model
+//            fractional {method "exact"|"fast" (default "fast"), tolerance, form}, model
 //   "none"   zero torque
 // `model` is the controller's nominal plant (a plant block); it defaults to the simulated plant,
 // so that model mismatch is a one-key change. `form` is "rl", "caputo", or

@@ -32,7 +32,9 @@ struct FosmcParams {
   enum class Variant { kCorrected, kPaper } variant = Variant::kCorrected;
   fractional::Form derivative_form = fractional::Form::kCaputo;
   fractional::Form integral_form = fractional::Form::kRiemannLiouville;
-  fractional::OperatorOptions fractional;
+  /// Fast by default: over the paper's 5 s run at T = 0.1 ms its trajectory stays within 1e-6 rad
+  /// of the exact operators' (tests/control/fosmc_fast_test.cpp) at near-constant cost per step.
+  fractional::OperatorOptions fractional{.method = fractional::Method::kFast};
   void Validate(const std::string& where) const;
 };
 
