@@ -82,11 +82,12 @@ Rule BuildRule(double a, double tolerance, long N, int K0, int nj, int nl) {
 }
 
 // Max relative error of ŵ_k = Σ rho_j (1 - sigma_j)^(k-K0) against the recurrence (see soe.hpp).
-double MeasureError(const GlSoe& soe, long& checked_up_to) {
+// Stops at the first k whose error exceeds `give_up` (the rule is rejected then, and the rest of
+// the scan would only cost time: it is most of the cost of building a rule).
+// `w` holds the recurrence weights w_0..w_k_end at least (built once per order, not per rule).
+double MeasureError(const GlSoe& soe, const std::vector<double>& w, long& checked_up_to,
+                    double give_up) {
   const long k_end = std::min(soe.max_samples, kCheckCap);
-  GlWeights exact(soe.order);
-  exact.Extend(std::max<long>(k_end + 1, soe.window + 1));
-  const auto& w = exact.values();
   std::vector<double> log_r(soe.sigma.size());
   for (std::size_t j = 0; j < log_r.size(); ++j) log_r[j] = std::log1p(-soe.sigma[j]);
   double worst = 0.0;
@@ -98,6 +99,7 @@ double MeasureError(const GlSoe& soe, long& checked_up_to) {
     for (std::size_t j = 0; j < log_r.size(); ++j) approx += soe.rho[j] * std::exp(m * log_r[j]);
     worst = std::max(worst, std::abs(approx - w[k]) / std::abs(w[k]));
     checked_up_to = k;
+    if (worst > give_up) break;
     k += std::max<long>(1, k <= 4096 ? 1 : k / 512);
   }
   return worst;
@@ -106,6 +108,8 @@ double MeasureError(const GlSoe& soe, long& checked_up_to) {
 std::shared_ptr<const GlSoe> Build(double a, double tolerance, long N, int K0) {
   constexpr int kMaxNodesPerPanel = 40;
   double last_error = 0.0;
+  GlWeights exact(a);
+  exact.Extend(std::max<long>(std::min(N, kCheckCap) + 1, K0 + 1));
   // Start near what 1e-10 needs and add one node per panel until the measured error passes.
   for (int nl = 8; nl <= kMaxNodesPerPanel; ++nl) {
     // The Jacobi segment sees e^{-sk} with s k <= 1 only: 12 nodes are exact to rounding.
@@ -123,12 +127,12 @@ std::shared_ptr<const GlSoe> Build(double a, double tolerance, long N, int K0) {
       soe->sigma.push_back(-std::expm1(-rule.s[j]));
       soe->rho.push_back(rho);
     }
-    soe->weight_error = MeasureError(*soe, soe->checked_up_to);
+    soe->weight_error = MeasureError(*soe, exact.values(), soe->checked_up_to, tolerance);
     last_error = soe->weight_error;
     if (soe->weight_error <= tolerance) return soe;
   }
   KOOPCTL_THROW("fractional tolerance: cannot compress the weights of order "
-                << a << " to " << tolerance << " over " << N << " samples (best measured "
+                << a << " to " << tolerance << " over " << N << " samples (measured at least "
                 << last_error << " with " << kMaxNodesPerPanel << " nodes per panel)");
 }
 

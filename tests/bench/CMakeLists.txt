@@ -5,4 +5,6 @@ foreach(source IN LISTS KOOPCTL_BENCH_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE koopctl::koopctl benchmark::benchmark_main koopctl_warnings)
+  # Benchmarks that load problems/*.json find them from any working directory.
+  target_compile_definitions(${name} PRIVATE KOOPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -1,0 +1,83 @@
+// Closed-loop cost on the paper's problem (problems/paper_2dof.json): the plant with RK4 alone,
+// PID and FOSMC runs on the 0.1 ms control grid. Problems and controllers are built outside the
+// timing (building kFast's compression takes a few ms, see fractional_bench and BENCHMARKS.md);
+// each timed iteration is one sim::Simulate without observers. Counter `per_step` is the time per
+// control step (plant + RK4 + controller).
+
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+#include "koopctl/io/problem.hpp"
+#include "koopctl/model/two_link_arm.hpp"
+#include "koopctl/sim/integrators.hpp"
+#include "koopctl/sim/simulation.hpp"
+
+namespace {
+
+using namespace koopctl;
+
+io::Problem Paper(const std::string& controller, std::vector<std::string> overrides) {
+  return io::LoadProblem(std::string(KOOPCTL_SOURCE_DIR) + "/problems/paper_2dof.json",
+                         overrides, {controller});
+}
+
+// One RK4 step of the free arm at h = 0.1 ms (four evaluations of the dynamics).
+void BM_PlantRk4Step(benchmark::State& state) {
+  const model::TwoLinkArm arm;
+  const Vec2 tau = Vec2::Zero(), d = Vec2::Zero();
+  const auto f = [&](double, const Vec4& y) {
+    Vec4 dy;
+    dy.head<2>() = y.tail<2>();
+    dy.tail<2>() = arm.Acceleration(y.head<2>(), y.tail<2>(), tau, d);
+    return dy;
+  };
+  Vec4 x(1.5707963267948966, 0.7853981633974483, 0, 0);
+  double t = 0;
+  for (auto _ : state) {
+    x = sim::Rk4Step(f, t, x, 1e-4);
+    t += 1e-4;
+    benchmark::DoNotOptimize(x.data());
+  }
+}
+BENCHMARK(BM_PlantRk4Step);
+
+void RunClosedLoop(benchmark::State& state, const std::string& controller,
+                   std::vector<std::string> overrides) {
+  io::Problem p = Paper(controller, std::move(overrides));
+  auto& c = *p.controllers.at(0).controller;
+  long steps = 0;
+  for (auto _ : state) {
+    const sim::SimResult r =
+        sim::Simulate(*p.plant, c, *p.reference, *p.disturbance, p.initial_state, p.simulation, {});
+    if (r.status != sim::SimStatus::kOk) state.SkipWithError(r.message.c_str());
+    steps += r.samples;
+    benchmark::DoNotOptimize(r.q_final.data());
+  }
+  state.counters["per_step"] = benchmark::Counter(static_cast<double>(steps),
+                                                  benchmark::Counter::kIsRate |
+                                                      benchmark::Counter::kInvert);
+}
+
+void BM_Pid20s(benchmark::State& state) { RunClosedLoop(state, "pid", {}); }
+void BM_FosmcFast20s(benchmark::State& state) {
+  RunClosedLoop(state, "fosmc", {"controllers.fosmc.fractional.method=fast"});
+}
+void BM_Pid5s(benchmark::State& state) { RunClosedLoop(state, "pid", {"simulation.t_final=5"}); }
+void BM_FosmcFast5s(benchmark::State& state) {
+  RunClosedLoop(state, "fosmc", {"simulation.t_final=5", "controllers.fosmc.fractional.method=fast"});
+}
+// The exact operators are O(n) per step (about 3 s for 5 s of run): one iteration per repetition.
+void BM_FosmcExact5s(benchmark::State& state) {
+  RunClosedLoop(state, "fosmc",
+                {"simulation.t_final=5", "controllers.fosmc.fractional.method=exact"});
+}
+
+BENCHMARK(BM_Pid20s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FosmcFast20s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Pid5s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FosmcFast5s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FosmcExact5s)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
