@@ -10,6 +10,14 @@ namespace koopctl::fractional {
 namespace {
 
 constexpr int kLanes = FastOperator::kLanes;
+static_assert(kLanes == 4 && FastOperator::kWindow % kLanes == 0, "PushChannel sums 4 lanes");
+
+// Function multiversioning is an x86 ifunc feature; elsewhere the one portable version is built.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define KOOPCTL_PUSH_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define KOOPCTL_PUSH_CLONES
+#endif
 
 // Σ_j U_j after U_j += rho_j leaving - sigma_j U_j, and Σ_k w_k x_k over the window, for one
 // channel: the whole cost of a push. U - sigma U rather than r U: sigma = 1 - r is exact where
@@ -18,9 +26,9 @@ constexpr int kLanes = FastOperator::kLanes;
 // add's latency) and fix the summation order. Cloned for AVX2 (4 doubles per instruction) with a
 // portable fallback picked at load time; neither clone may contract to FMA, so both do the same
 // IEEE operations in the same order and give the same bits.
-__attribute__((target_clones("avx2", "default"), optimize("fp-contract=off"))) double
-PushChannel(double* u, const double* sigma, const double* rho, std::size_t J, double leaving,
-            const double* w, const double* x) {
+KOOPCTL_PUSH_CLONES __attribute__((optimize("fp-contract=off"))) double PushChannel(
+    double* u, const double* sigma, const double* rho, std::size_t J, double leaving,
+    const double* w, const double* x) {
   double tail[kLanes] = {};
   for (std::size_t j = 0; j < J; j += kLanes) {
     for (int l = 0; l < kLanes; ++l) {
