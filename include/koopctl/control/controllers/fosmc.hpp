@@ -21,6 +21,7 @@
 #include <memory>
 
 #include "koopctl/control/controller.hpp"
+#include "koopctl/control/fractional_surface.hpp"
 #include "koopctl/fractional/operator.hpp"
 #include "koopctl/model/manipulator_plant.hpp"
 
@@ -29,13 +30,17 @@ namespace koopctl::control {
 struct FosmcParams {
   Vec2 alpha = Vec2::Constant(10), beta = Vec2::Constant(5), kr = Vec2::Constant(10);
   double mu = 0.75;  ///< in (0, 1)
-  enum class Variant { kCorrected, kPaper } variant = Variant::kCorrected;
+  using Variant = SurfaceVariant;
+  Variant variant = Variant::kCorrected;
   fractional::Form derivative_form = fractional::Form::kCaputo;
   fractional::Form integral_form = fractional::Form::kRiemannLiouville;
   /// Fast by default: over the paper's 5 s run at T = 0.1 ms its trajectory stays within 1e-6 rad
   /// of the exact operators' (tests/control/fosmc_fast_test.cpp) at near-constant cost per step.
   fractional::OperatorOptions fractional{.method = fractional::Method::kFast};
   void Validate(const std::string& where) const;
+  FractionalSurface<2>::Params Surface() const {
+    return {alpha, beta, kr, mu, variant, derivative_form, integral_form, fractional};
+  }
 };
 
 class Fosmc final : public Controller {
@@ -43,7 +48,6 @@ class Fosmc final : public Controller {
   /// `period` is the control period T, the step of the GL sums.
   Fosmc(const FosmcParams& params, std::shared_ptr<const model::ManipulatorPlant> nominal,
         double period);
-  Fosmc(const Fosmc& other);
 
   Vec2 Compute(const ControlInput& in) override;
   void Reset() override;
@@ -53,13 +57,8 @@ class Fosmc final : public Controller {
   void Signals(std::span<double> out) const override;
 
  private:
-  FosmcParams params_;
   std::shared_ptr<const model::ManipulatorPlant> nominal_;
-  double period_;
-  // Working state: the four operators D^μ (on e and on ė), D^-μ and D^(1-μ) (on e).
-  std::unique_ptr<fractional::FractionalOperator> d_mu_e_, d_mu_de_, i_mu_e_, d_1mmu_e_;
-  bool started_ = false;
-  Vec2 e0_ = Vec2::Zero(), de0_ = Vec2::Zero(), s_ = Vec2::Zero();
+  FractionalSurface<2> surface_;  // working state: the fractional histories
 };
 
 }  // namespace koopctl::control
