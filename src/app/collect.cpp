@@ -114,7 +114,9 @@ CollectedData CollectData(const model::ManipulatorPlant& plant, ConfigNode& node
 }
 
 Json Collect(const CollectArgs& args) {
-  const io::Problem problem = io::LoadProblem(args.problem, args.overrides);
+  io::LoadOptions load;
+  load.build_controllers = false;
+  const io::Problem problem = io::LoadProblem(args.problem, args.overrides, load);
   ConfigNode top(problem.json, problem.source, "");
   KOOPCTL_THROW_UNLESS(top.Has("collect"), problem.source << ": collect: missing; `koopctl collect` needs a collect block");
   ConfigNode node = top.Child("collect");

@@ -31,7 +31,7 @@ Json ModelReport(const koopman::IdentifyResult& result) {
 }
 
 Json Identify(const IdentifyArgs& args) {
-  const Json config_json = io::ReadJsonFile(args.config);
+  const Json config_json = ReadJsonFile(args.config);
   const auto config = koopman::IdentifyConfig::FromJson(config_json, args.config.string());
   const koopman::Trajectories data =
       io::ReadTrajectories(args.data, StateColumns(config), InputColumns(config));
@@ -49,7 +49,7 @@ Json Identify(const IdentifyArgs& args) {
 }
 
 Json Validate(const ValidateArgs& args) {
-  const Json model_json = io::ReadJsonFile(args.model);
+  const Json model_json = ReadJsonFile(args.model);
   const auto model = koopman::KoopmanModel::FromJson(model_json, args.model.string());
   const koopman::Trajectories data =
       io::ReadTrajectories(args.data, model.state_names(), model.input_names());

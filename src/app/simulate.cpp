@@ -1,12 +1,56 @@
 #include <cmath>
 
+#include "koopctl/app/collect.hpp"
 #include "koopctl/app/commands.hpp"
+#include "koopctl/app/identify.hpp"
+#include "koopctl/control/controllers/kfosmc.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/io/trajectory.hpp"
 #include "koopctl/report/metrics.hpp"
+#include "koopctl/sim/integrators.hpp"
 #include "koopctl/version.hpp"
 
 namespace koopctl::app {
+namespace {
+
+// The paper's KFOSMC on its own linear model dy/dt = K y + u (eqs. 34–42): RK4 with the input
+// held over each control period. Samples report y = (q, q̇) and the first two entries of u.
+sim::SimResult SimulateModelSpace(control::ModelSpaceKfosmc& law, const io::Problem& problem,
+                                  const std::vector<sim::Observer>& observers) {
+  const auto& o = problem.simulation;
+  law.Reset();
+  Vec4 y(problem.initial_state.q[0], problem.initial_state.q[1], problem.initial_state.dq[0],
+         problem.initial_state.dq[1]);
+  std::vector<double> signals(law.SignalNames().size());
+  sim::SimResult result;
+  const long n = o.samples();
+  for (long k = 0; k <= n; ++k) {
+    const double t = k == n ? o.t_final : static_cast<double>(k) * o.control_period;
+    const sim::ReferenceSample ref = problem.reference->Eval(t);
+    const Vec2 q = y.head<2>(), dq = y.tail<2>();
+    const Vec2 u = law.Compute({t, q, dq, ref.q, ref.dq, ref.ddq});
+    law.Signals(signals);
+    result.t_end = t;
+    result.q_final = q;
+    result.dq_final = dq;
+    if (!u.allFinite() || !y.allFinite()) {
+      result.status = sim::SimStatus::kDiverged;
+      result.message = "the model-space state or input became non-finite";
+      break;
+    }
+    for (const auto& observe : observers) observe({t, q, dq, u, u, ref, signals});
+    ++result.samples;
+    if (k == n) break;
+    const Vec4 input = law.LastInput();
+    const auto f = [&](double, const Vec4& z) { return Vec4(law.K() * z + input); };
+    const int m = o.substeps();
+    for (int j = 0; j < m; ++j) y = sim::Rk4Step(f, t, y, o.control_period / m);
+    result.integrator_steps += m;
+  }
+  return result;
+}
+
+}  // namespace
 
 RunOutcome RunController(const io::Problem& problem, io::NamedController& named) {
   auto& controller = *named.controller;
@@ -15,12 +59,22 @@ RunOutcome RunController(const io::Problem& problem, io::NamedController& named)
       std::max(1L, static_cast<long>(std::llround(problem.record_period / sim.control_period)));
   io::TrajectoryRecorder recorder(controller.SignalNames(), stride);
   report::MetricsAccumulator metrics(problem.error_times);
+  const std::vector<sim::Observer> observers{metrics.AsObserver(), recorder.AsObserver()};
+  auto* model_space = dynamic_cast<control::ModelSpaceKfosmc*>(&controller);
   const sim::SimResult result =
-      sim::Simulate(*problem.plant, controller, *problem.reference, *problem.disturbance,
-                    problem.initial_state, sim, {metrics.AsObserver(), recorder.AsObserver()});
+      model_space ? SimulateModelSpace(*model_space, problem, observers)
+                  : sim::Simulate(*problem.plant, controller, *problem.reference,
+                                  *problem.disturbance, problem.initial_state, sim, observers);
   Json run;
   run["name"] = named.name;
   run["type"] = controller.type();
+  run["acts_on"] = model_space ? "model" : "arm";
+  if (model_space) {
+    run["note"] =
+        "model space (paper eqs. 34-42): the law drives the linear model dy/dt = K y + u with the "
+        "paper's K, not the arm; q, dq are the model's y and tau1, tau2 the first two entries of u "
+        "(an acceleration-level input), so these metrics say nothing about the robot";
+  }
   run["status"] = sim::ToString(result.status);
   run["t_end"] = result.t_end;
   if (!result.message.empty()) run["message"] = result.message;
@@ -32,15 +86,35 @@ RunOutcome RunController(const io::Problem& problem, io::NamedController& named)
 }
 
 Json Simulate(const SimulateArgs& args) {
-  io::Problem problem = io::LoadProblem(args.problem, args.overrides, args.controllers);
+  io::OutputSet out;
+  // Inline KFOSMC recipes: collect on the simulated plant, identify, and keep both beside the report.
+  Json recipes = Json::object();
+  io::LoadOptions load;
+  load.only = args.controllers;
+  load.build_model = [&](ConfigNode& recipe, const model::ManipulatorPlant& plant) {
+    const std::string controller = recipe.path().substr(std::string("controllers.").size(),
+                                                        recipe.path().rfind('.') - std::string("controllers.").size());
+    ConfigNode collect = recipe.Child("collect");
+    CollectedData data = CollectData(plant, collect, sim::SimOptions{});
+    ConfigNode identify = recipe.Child("identify");
+    const auto config = koopman::IdentifyConfig::FromJson(identify.json(), identify.Location());
+    recipe.Finish();
+    const koopman::IdentifyResult result = koopman::Identify(data.data, config);
+    out.Add(args.out / (controller + "_data.csv"), std::move(data.csv));
+    out.AddJson(args.out / (controller + "_model.json"), ModelReport(result));
+    recipes[controller] = {{"model", controller + "_model.json"}, {"data", controller + "_data.csv"},
+                           {"collect", data.summary}};
+    return std::make_shared<const koopman::KoopmanModel>(result.model);
+  };
+  io::Problem problem = io::LoadProblem(args.problem, args.overrides, load);
   Json report;
   report["koopctl_version"] = kVersion;
   report["command"] = "simulate";
   report["problem"] = problem.json;
   report["runs"] = Json::array();
-  io::OutputSet out;
   for (auto& named : problem.controllers) {
     RunOutcome outcome = RunController(problem, named);
+    if (recipes.contains(named.name)) outcome.summary["identified"] = recipes[named.name];
     out.Add(args.out / (named.name + ".csv"), std::move(outcome.trajectory));
     report["runs"].push_back(std::move(outcome.summary));
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "koopctl/control/controllers/fosmc.hpp"
+#include "koopctl/control/controllers/kfosmc.hpp"
 #include "koopctl/control/controllers/pid.hpp"
 #include "koopctl/control/controllers/zero_torque.hpp"
 #include "koopctl/core/error.hpp"
@@ -56,7 +57,7 @@ std::unique_ptr<Controller> MakePid(ConfigNode& spec, const ControllerContext& c
   return std::make_unique<Pid>(p, std::move(nominal));
 }
 
-std::unique_ptr<Controller> MakeFosmc(ConfigNode& spec, const ControllerContext& context) {
+FosmcParams ReadFosmcParams(ConfigNode& spec, const ControllerContext& context) {
   FosmcParams p;
   p.alpha = spec.Joint("alpha", p.alpha, Range::NonNegative());
   p.beta = spec.Joint("beta", p.beta, Range::NonNegative());
@@ -66,14 +67,55 @@ std::unique_ptr<Controller> MakeFosmc(ConfigNode& spec, const ControllerContext&
                   ? FosmcParams::Variant::kPaper
                   : FosmcParams::Variant::kCorrected;
   ReadFractional(spec, p, context);
-  auto nominal = NominalModel(spec, context);
   p.Validate(spec.Location());
-  return std::make_unique<Fosmc>(p, std::move(nominal), context.control_period);
+  return p;
+}
+
+std::unique_ptr<Controller> MakeFosmc(ConfigNode& spec, const ControllerContext& context) {
+  const FosmcParams p = ReadFosmcParams(spec, context);
+  return std::make_unique<Fosmc>(p, NominalModel(spec, context), context.control_period);
+}
+
+std::unique_ptr<Controller> MakeKfosmc(ConfigNode& spec, const ControllerContext& context) {
+  const FosmcParams p = ReadFosmcParams(spec, context);
+  const std::string mode = spec.String("mode", "arm", {"arm", "model_space"});
+  const double regularization = spec.Number("regularization", 1e-9, Range::NonNegative());
+  const Json& model = spec.Raw("model");
+  if (model.is_object()) {
+    KOOPCTL_THROW_UNLESS(mode == "arm", spec.Where("model") << ": an inline recipe builds an arm model; "
+                                                               "mode \"model_space\" takes a model file");
+    KOOPCTL_THROW_UNLESS(context.build_model != nullptr,
+                         spec.Where("model") << ": an inline model recipe runs only under `koopctl simulate`");
+    ConfigNode recipe = spec.Child("model");
+    return std::make_unique<Kfosmc>(p, context.build_model(recipe, *context.plant), context.control_period,
+                                    regularization, spec.Location());
+  }
+  KOOPCTL_THROW_UNLESS(model.is_string(), spec.Where("model") << ": expected a model file path or a recipe "
+                                                                 "{\"collect\": ..., \"identify\": ...}, got "
+                                                              << model.dump());
+  const std::filesystem::path path = context.base_dir / model.get<std::string>();
+  const Json json = ReadJsonFile(path);
+  if (mode == "model_space") {
+    // The paper's K is used as it is printed: a continuous-time generator on the lifted state.
+    KOOPCTL_THROW_UNLESS(json.contains("A") && json["A"].is_array() && json["A"].size() == 4,
+                         path.string() << ": A: expected the 4 x 4 operator K of the model space");
+    Eigen::Matrix4d K;
+    for (int r = 0; r < 4; ++r) {
+      KOOPCTL_THROW_UNLESS(json["A"][r].is_array() && json["A"][r].size() == 4,
+                           path.string() << ": A[" << r << "]: expected 4 numbers");
+      for (int c = 0; c < 4; ++c) K(r, c) = json["A"][r][c].get<double>();
+    }
+    return std::make_unique<ModelSpaceKfosmc>(p, K, context.control_period);
+  }
+  auto koopman_model =
+      std::make_shared<const koopman::KoopmanModel>(koopman::KoopmanModel::FromJson(json, path.string()));
+  return std::make_unique<Kfosmc>(p, std::move(koopman_model), context.control_period, regularization,
+                                  spec.Location());
 }
 
 }  // namespace
 
-std::vector<std::string> ControllerTypes() { return {"pid", "fosmc", "none"}; }
+std::vector<std::string> ControllerTypes() { return {"pid", "fosmc", "kfosmc", "none"}; }
 
 std::unique_ptr<Controller> MakeController(ConfigNode& spec, const ControllerContext& context) {
   KOOPCTL_DEMAND(context.plant != nullptr);
@@ -83,6 +125,8 @@ std::unique_ptr<Controller> MakeController(ConfigNode& spec, const ControllerCon
     controller = MakePid(spec, context);
   } else if (type == "fosmc") {
     controller = MakeFosmc(spec, context);
+  } else if (type == "kfosmc") {
+    controller = MakeKfosmc(spec, context);
   } else {
     controller = std::make_unique<ZeroTorque>();
   }

@@ -1,7 +1,6 @@
 #include "koopctl/io/output.hpp"
 
 #include <fstream>
-#include <sstream>
 
 #include <unistd.h>
 
@@ -53,21 +52,5 @@ void OutputSet::Commit() {
 }
 
 std::string DumpJson(const Json& json) { return json.dump(2) + "\n"; }
-
-Json ReadJsonFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  KOOPCTL_THROW_UNLESS(in.good(), path.string() << ": cannot open the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  try {
-    return Json::parse(buffer.str());
-  } catch (const Json::parse_error& e) {
-    // nlohmann's message ends with the position; keep it, drop its "[json.exception...]" prefix.
-    std::string what = e.what();
-    const size_t colon = what.find("parse error");
-    KOOPCTL_THROW(path.string() << ": malformed JSON: "
-                                << (colon == std::string::npos ? what : what.substr(colon)));
-  }
-}
 
 }  // namespace koopctl::io

@@ -42,7 +42,8 @@ void ApplyOverride(Json& problem, const std::string& assignment) {
 }
 
 Problem LoadProblem(const std::filesystem::path& path, const std::vector<std::string>& overrides,
-                    const std::vector<std::string>& only) {
+                    const LoadOptions& options) {
+  const std::vector<std::string>& only = options.only;
   Problem p;
   p.source = path.string();
   p.base_dir = path.parent_path();
@@ -84,6 +85,11 @@ Problem LoadProblem(const std::filesystem::path& path, const std::vector<std::st
   // Sections read by other commands (collect, tune); `simulate` does not use them.
   for (const char* section : {"collect", "cost", "tuning", "scenarios"}) top.Optional(section);
 
+  if (!options.build_controllers) {
+    top.Optional("controllers");
+    top.Finish();
+    return p;
+  }
   ConfigNode controllers = top.Child("controllers");
   std::vector<std::string> names;
   for (const auto& item : p.json["controllers"].items()) names.push_back(item.key());
@@ -100,7 +106,7 @@ Problem LoadProblem(const std::filesystem::path& path, const std::vector<std::st
     }
   }
   const control::ControllerContext context{p.plant, p.simulation.control_period,
-                                           p.simulation.t_final, p.base_dir};
+                                           p.simulation.t_final, p.base_dir, options.build_model};
   for (const auto& name : names) {
     ConfigNode spec = controllers.Child(name);  // every controller is validated, selected or not
     auto controller = control::MakeController(spec, context);

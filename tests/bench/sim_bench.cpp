@@ -19,8 +19,9 @@ namespace {
 using namespace koopctl;
 
 io::Problem Paper(const std::string& controller, std::vector<std::string> overrides) {
-  return io::LoadProblem(std::string(KOOPCTL_SOURCE_DIR) + "/problems/paper_2dof.json",
-                         overrides, {controller});
+  io::LoadOptions load;
+  load.only = {controller};
+  return io::LoadProblem(std::string(KOOPCTL_SOURCE_DIR) + "/problems/paper_2dof.json", overrides, load);
 }
 
 // One RK4 step of the free arm at h = 0.1 ms (four evaluations of the dynamics).

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "koopctl/core/error.hpp"
 #include "koopctl/model/two_link_arm.hpp"
 
@@ -22,12 +24,32 @@ std::unique_ptr<Controller> Make(const std::string& text) {
   return MakeController(node, Context());
 }
 
+// A discrete double integrator q⁺ = q + Δ q̇, q̇⁺ = q̇ + Δ τ as a Koopman model file (identity lift).
+std::string WriteDoubleIntegratorModel() {
+  const double dt = 0.01;
+  MatrixX A = MatrixX::Identity(4, 4), B = MatrixX::Zero(4, 2);
+  A(0, 2) = A(1, 3) = dt;
+  B(2, 0) = B(3, 1) = dt;
+  const koopman::KoopmanModel model("edmdc", dt, {"q1", "q2", "dq1", "dq2"}, {"tau1", "tau2"},
+                                    nlohmann::json::array({{{"type", "identity"}}}), A, B,
+                                    MatrixX::Identity(4, 4));
+  const std::string path = ::testing::TempDir() + "/koopctl_double_integrator.json";
+  std::ofstream(path) << model.ToJson().dump();
+  return path;
+}
+
+// The minimal block of each type.
+std::string MinimalSpec(const std::string& type) {
+  if (type == "kfosmc") return R"({"type": "kfosmc", "model": ")" + WriteDoubleIntegratorModel() + R"("})";
+  return R"({"type": ")" + type + R"("})";
+}
+
 // The contract every registered controller meets: finite torque of the right size, Reset()
 // repeats a run exactly, Clone() behaves the same.
 TEST(ControllerFactoryTest, EveryTypeMeetsTheContract) {
   for (const auto& type : ControllerTypes()) {
     SCOPED_TRACE(type);
-    auto c = Make(R"({"type": ")" + type + R"("})");
+    auto c = Make(MinimalSpec(type));
     EXPECT_EQ(c->type(), type);
     std::vector<Vec2> first;
     ControlInput in{0.0, Vec2(0.3, 0.1), Vec2(0.0, 0.2), Vec2(0.5, 0.5), Vec2(1, 1), Vec2(0, 0)};
@@ -65,13 +87,25 @@ TEST(ControllerFactoryTest, ErrorsNameTheKey) {
   EXPECT_EQ(message(R"({"type": "fosmc", "mu": 1.5})"),
             "koopctl: p.json: controllers.c.mu: expected a finite number > 0 and < 1, got 1.5");
   EXPECT_EQ(message(R"({"type": "pdi"})"),
-            "koopctl: p.json: controllers.c.type: expected one of \"pid\", \"fosmc\", \"none\", got "
+            "koopctl: p.json: controllers.c.type: expected one of \"pid\", \"fosmc\", \"kfosmc\", \"none\", got "
             "\"pdi\" (did you mean \"pid\"?)");
   EXPECT_NE(message(R"({"type": "fosmc", "fractional": {"method": "fastest"}})").find("fractional.method"),
             std::string::npos);
   EXPECT_EQ(message(R"({"type": "pid", "kp": [1, 2, 3]})"),
             "koopctl: p.json: controllers.c.kp: expected a number or an array of 2 numbers (one per "
             "joint), got [1,2,3]");
+}
+
+TEST(ControllerFactoryTest, KfosmcInvertsTheModelsInputGain) {
+  // On the double integrator the model's acceleration is exactly τ, so KFOSMC's torque is the
+  // FOSMC law's desired acceleration: at the first sample (Caputo terms zero, RL integral ~0)
+  // v = q̈_d + K_r s with s = ė.
+  auto c = Make(MinimalSpec("kfosmc"));
+  const ControlInput in{0.0, Vec2(0.3, 0.1), Vec2(0.0, 0.2), Vec2(0.3, 0.1), Vec2(1, 1), Vec2(0.5, -0.5)};
+  const Vec2 de = in.dq_ref - in.dq;
+  const Vec2 expected = in.ddq_ref + 10 * de;
+  // λ = 1e-9 relative regularization and the RL integral h^μ e = 0 here: agreement to ~1e-8.
+  EXPECT_NEAR((c->Compute(in) - expected).norm(), 0, 1e-7);
 }
 
 TEST(ControllerFactoryTest, NominalModelCanDifferFromThePlant) {

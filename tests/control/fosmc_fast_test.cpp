@@ -21,11 +21,13 @@ struct ClosedLoopRun {
 };
 
 ClosedLoopRun RunPaperFosmc(const std::string& method) {
+  io::LoadOptions load;
+  load.only = {"fosmc"};
   io::Problem problem = io::LoadProblem(
       std::string(KOOPCTL_SOURCE_DIR) + "/problems/paper_2dof.json",
       {"simulation.t_final=5", "simulation.control_period=1e-4",
        "controllers.fosmc.fractional.method=" + method},
-      {"fosmc"});
+      load);
   ClosedLoopRun run;
   run.q.reserve(static_cast<std::size_t>(problem.simulation.samples()) + 1);
   run.result = sim::Simulate(*problem.plant, *problem.controllers.at(0).controller,

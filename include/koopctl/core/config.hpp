@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <set>
@@ -21,6 +22,9 @@
 namespace koopctl {
 
 using Json = nlohmann::ordered_json;
+
+/// Reads and parses a JSON file; throws InputError naming the file and the parse position.
+Json ReadJsonFile(const std::filesystem::path& path);
 
 /// Levenshtein distance, for "did you mean" suggestions.
 int EditDistance(const std::string& a, const std::string& b);

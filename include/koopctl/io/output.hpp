@@ -27,7 +27,5 @@ class OutputSet {
 
 /// Pretty JSON with a trailing newline; numbers as shortest round-trip decimals (deterministic).
 std::string DumpJson(const Json& json);
-/// Reads and parses a JSON file; throws InputError naming the file and the parse position.
-Json ReadJsonFile(const std::filesystem::path& path);
 
 }  // namespace koopctl::io

@@ -5,12 +5,15 @@
 // command writes any output.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "koopctl/control/controller.hpp"
+#include "koopctl/control/factory.hpp"
 #include "koopctl/core/config.hpp"
+#include "koopctl/koopman/model.hpp"
 #include "koopctl/model/manipulator_plant.hpp"
 #include "koopctl/sim/disturbance.hpp"
 #include "koopctl/sim/reference.hpp"
@@ -42,9 +45,18 @@ struct Problem {
 /// Throws InputError for a malformed override or a path through a non-object.
 void ApplyOverride(Json& problem, const std::string& assignment);
 
-/// Loads, overrides and validates. `only` (if non-empty) selects controllers by name, in that
-/// order; an unknown name is an error listing the available ones.
+struct LoadOptions {
+  /// Controllers to run, by name, in that order; empty = all. An unknown name is an error
+  /// listing the available ones. Every controller is validated, selected or not.
+  std::vector<std::string> only;
+  /// Builds inline KFOSMC model recipes (control::ControllerContext::build_model).
+  decltype(control::ControllerContext::build_model) build_model;
+  /// False: read everything but the controllers (for `collect`).
+  bool build_controllers = true;
+};
+
+/// Loads, overrides and validates.
 Problem LoadProblem(const std::filesystem::path& path, const std::vector<std::string>& overrides,
-                    const std::vector<std::string>& only = {});
+                    const LoadOptions& options = {});
 
 }  // namespace koopctl::io
