@@ -86,7 +86,8 @@ FitOutput FitCeres(const Snapshots& s, const IdentifyConfig& config) {
   options.num_threads = config.ceres.num_threads;
   options.function_tolerance = config.ceres.function_tolerance;
   options.gradient_tolerance = 1e-4 * config.ceres.function_tolerance;
-  options.parameter_tolerance = 1e-15;
+  options.parameter_tolerance = 1e-12;
+  options.max_num_consecutive_invalid_steps = 10;
   // The problem is linear (or convex, for Huber): a huge first trust region makes the first
   // Levenberg–Marquardt step the Gauss–Newton step.
   options.initial_trust_region_radius = 1e12;

@@ -86,8 +86,20 @@ MatrixX FitOutputMap(const ConcatenatedDictionary& lift, const Snapshots& s, con
 
 }  // namespace
 
+std::string IdentifyResult::BriefReport() const {
+  std::ostringstream out;
+  out << model.method() << ": " << snapshots << " snapshot pairs, " << regressors << " regressors, residual_rms "
+      << residual_rms << ", cond " << condition_number << ", rank " << rank << ", "
+      << (status == IdentifyStatus::kConverged ? "converged" : "NOT converged") << " (" << message << ")";
+  return out.str();
+}
+
 IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) {
   const auto start = std::chrono::steady_clock::now();
+  auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  nlohmann::json timing;
   config.Validate();
   data.Validate();
   const std::string& src = config.source;
@@ -129,14 +141,21 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
                            << regressors << " regressors (" << lift->size() << " lifted + " << regressors - lift->size()
                            << " input features): need at least as many pairs as regressors");
 
+  auto phase = std::chrono::steady_clock::now();
   Snapshots s = Lift(*lift, *input_lift, states, inputs);
+  timing["lift_s"] = seconds_since(phase);
+  phase = std::chrono::steady_clock::now();
   KOOPCTL_DEMAND(s.pairs == pairs_expected);
   MatrixX gram, cross;
   internal::NormalEquations(s, &gram, &cross);
+  timing["normal_equations_s"] = seconds_since(phase);
+  phase = std::chrono::steady_clock::now();
   internal::FitOutput fit = config.method == Method::kDmd        ? internal::FitDmd(s, config)
                             : config.solver == SolverType::kCeres ? internal::FitCeres(s, config)
                                                                   : internal::FitClosedForm(s, gram, cross, config);
   std::string c_how;
+  timing["solve_s"] = seconds_since(phase);
+  phase = std::chrono::steady_clock::now();
   MatrixX C = FitOutputMap(*lift, s, states, &c_how);
 
   // Diagnostics from the normal equations: |Y - ΘW|² = |Y|² - 2 tr(W^T H) + tr(W^T G W).
@@ -161,6 +180,8 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
       items.push_back(is_input ? input_lift->items()[ii++]->ToJson() : lift->items()[si++]->ToJson());
     }
   }
+  timing["output_map_and_diagnostics_s"] = seconds_since(phase);
+  phase = std::chrono::steady_clock::now();
   IdentifyResult out(KoopmanModel(ToString(config.method), data.dt, state_names, input_names,
                                   nlohmann::json{{"type", "concatenation"}, {"items", items}}, std::move(A),
                                   std::move(B), std::move(C),
@@ -186,6 +207,8 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
   out.residual_rms = out.model.fit()["residual_rms"].get<double>();
   out.condition_number = cond;
   out.rank = out.model.fit()["rank"].get<int>();
+  timing["model_s"] = seconds_since(phase);  // spectrum and generator (matrix logarithm)
+  out.timing = timing;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -64,6 +64,8 @@ void Identify200k(benchmark::State& state, const std::string& solver) {
     state.counters["snapshots"] = static_cast<double>(result.snapshots);
     state.counters["regressors"] = result.regressors;
     state.counters["residual_rms"] = result.residual_rms;
+    state.counters["condition_number"] = result.condition_number;
+    for (const auto& [phase, seconds] : result.timing.items()) state.counters[phase] = seconds.get<double>();
   }
 }
 

@@ -33,6 +33,26 @@ TEST_P(LinearRecovery, RecoversAAndB) {
 }
 INSTANTIATE_TEST_SUITE_P(Solvers, LinearRecovery, ::testing::Values("closed_form", "ceres"));
 
+TEST(Identify, EveryCeresLinearSolverMatchesTheClosedForm) {
+  std::mt19937_64 rng(8);
+  const MatrixX A = RandomStable(3, rng), B = RandomMatrix(3, 2, rng);
+  const Trajectories data = LinearData(A, B, 3, 60, 2, 1e-2);
+  nlohmann::json c = {{"method", "edmdc"}, {"dictionary", {{{"type", "identity"}}, {{"type", "monomials"}, {"degree", 2}}}},
+                      {"regularization", {{"type", "ridge"}, {"lambda", 1e-3}}}};
+  c["dictionary"][1]["degree"] = 2;
+  c["dictionary"].erase(0);  // monomials contain x: no duplicate columns
+  const auto closed = Identify(data, Config(c));
+  for (const char* solver : {"dense_qr", "dense_normal_cholesky", "sparse_normal_cholesky"}) {
+    SCOPED_TRACE(solver);
+    c["solver"] = "ceres";
+    c["ceres"] = {{"linear_solver", solver}};
+    const auto ceres = Identify(data, Config(c));
+    // 1e-8: the same ridge problem (noisy data, λ > 0 exercises the penalty block).
+    EXPECT_LT(RelativeError(ceres.model.A(), closed.model.A()), 1e-8) << ceres.BriefReport();
+    EXPECT_LT(RelativeError(ceres.model.B(), closed.model.B()), 1e-8);
+  }
+}
+
 // 2. EDMD of x+ = J x with monomials to degree 4: the span is invariant, and the eigenvalues are
 // the products 0.9^i 0.8^j, 1 <= i + j <= 4.
 TEST(Identify, EdmdMonomialEigenvaluesAreProductsOfTheLinearOnes) {
@@ -82,7 +102,7 @@ TEST(Identify, HuberResistsOutliersAndSquaredCeresMatchesClosedForm) {
   const MatrixX squared = fit({{"solver", "ceres"}, {"loss", {{"type", "squared"}}}});
   EXPECT_LT((huber - truth).norm(), 0.1 * (ridge - truth).norm());
   EXPECT_LT((huber - truth).norm(), 1e-2);  // noise 1e-3 over 950 clean pairs
-  // 1e-8: both solve the same linear least-squares problem; Ceres to function tolerance 1e-15.
+  // 1e-8: both solve the same linear least-squares problem; Ceres stops at relative cost change 1e-12.
   EXPECT_LT(RelativeError(squared, ridge), 1e-8);
 }
 

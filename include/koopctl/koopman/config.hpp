@@ -3,7 +3,8 @@
 //
 // Keys (contract; unknown keys are InputErrors that suggest the nearest valid key):
 //   state          [names]        state columns, in order (default: every state column of the data)
-//   input          [names]        input columns, may be [] (default: every input column of the data)
+//   input          [names]        input columns, may be [] (default: every input column of the data
+//                                 for dmd and edmdc, none for edmd)
 //   method         "dmd" | "edmd" | "edmdc"
 //                  dmd: identity lift with SVD truncation (`rank`), inputs (if any) give B;
 //                  edmd: dictionary lift, no input; edmdc: dictionary lift with inputs (A and B).
@@ -46,8 +47,10 @@ struct CeresOptions {
   int max_iterations = 100;
   std::string linear_solver = "dense_normal_cholesky";
   int num_threads = 1;
-  /// Tight by default: the fit is a linear least-squares problem and should match the closed form.
-  double function_tolerance = 1e-15;
+  /// Relative cost change that ends a row's solve. 1e-12 is near the rounding floor of a sum of
+  /// 1e5 squared residuals: tighter values make Levenberg–Marquardt reject round-off-sized steps
+  /// at the optimum ("consecutive invalid steps") instead of stopping.
+  double function_tolerance = 1e-12;
 };
 
 struct IdentifyConfig {

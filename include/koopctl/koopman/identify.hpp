@@ -37,7 +37,11 @@ struct IdentifyResult {
   double residual_rms = 0;       ///< sqrt(mean over pairs of |z_{k+1} - [A B] θ_k|²)
   double condition_number = 0;   ///< of Θ (sqrt of that of Θ^T Θ)
   int rank = 0;                  ///< numerical rank of Θ, or the DMD truncation rank
-  double seconds = 0;            ///< wall time of the fit
+  double seconds = 0;            ///< wall time of Identify
+  nlohmann::json timing;         ///< wall time per phase (lift, normal equations, solve, ...)
+
+  /// One line: method, pairs, regressors, residual, condition number, rank, solver message.
+  std::string BriefReport() const;
 };
 
 IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config);

@@ -12,7 +12,7 @@
 // of x̃), so StepLifted can re-evaluate them from x = C z.
 //
 // Sizes are checked with KOOPCTL_DEMAND (a LogicError on misuse). A model is copyable and
-// immutable; it is not safe to call from two threads at once (scratch buffers).
+// immutable; its const methods may be called from several threads (scratch is per thread).
 
 #include <nlohmann/json.hpp>
 

@@ -1,5 +1,7 @@
 #include "koopctl/koopman/dictionaries/input_product.hpp"
 
+#include <vector>
+
 #include "koopctl/core/error.hpp"
 #include "builders.hpp"
 
@@ -7,7 +9,7 @@ namespace koopctl::koopman {
 
 InputProductDictionary::InputProductDictionary(std::unique_ptr<ConcatenatedDictionary> inner,
                                                std::vector<std::string> input_names)
-    : inner_(std::move(inner)), input_names_(std::move(input_names)), scratch_(inner_->size()) {
+    : inner_(std::move(inner)), input_names_(std::move(input_names)) {
   KOOPCTL_DEMAND(inner_->delay() == 0 && inner_->input_dim() == 0 && !input_names_.empty());
 }
 
@@ -23,10 +25,13 @@ nlohmann::json InputProductDictionary::ToJson() const {
 }
 
 void InputProductDictionary::DoLift(const double* x, const double* u, double* out) const {
-  inner_->DoLift(x, u, scratch_.data());
+  // Per-thread scratch keeps a const model safe to share between threads.
+  thread_local std::vector<double> scratch;
+  scratch.resize(inner_->size());
+  inner_->DoLift(x, u, scratch.data());
   const int m = input_dim();
   for (int j = 0; j < inner_->size(); ++j)
-    for (int i = 0; i < m; ++i) out[j * m + i] = scratch_[j] * u[i];
+    for (int i = 0; i < m; ++i) out[j * m + i] = scratch[j] * u[i];
 }
 
 namespace internal {

@@ -25,7 +25,6 @@ class InputProductDictionary final : public Dictionary {
  private:
   std::unique_ptr<ConcatenatedDictionary> inner_;
   std::vector<std::string> input_names_;
-  mutable VectorX scratch_;  // not thread-safe: one model per thread (as the controllers are)
 };
 
 }  // namespace koopctl::koopman
