@@ -102,11 +102,14 @@ FitOutput FitCeres(const Snapshots& s, const IdentifyConfig& config) {
   int total_iterations = 0, not_converged = 0;
   double total_seconds = 0;
   std::string last_report;
+  // One problem serves every row: its residual blocks read the target of the current `row`, so
+  // only the parameter block is reset between rows (building 1e5+ blocks once, not p times).
+  VectorX w = VectorX::Zero(r);
+  ceres::Problem problem(problem_options);
+  for (const auto& block : blocks) problem.AddResidualBlock(block.get(), loss.get(), w.data());
+  if (config.lambda > 0) problem.AddResidualBlock(&ridge, nullptr, w.data());
   for (row = 0; row < s.p; ++row) {
-    VectorX w = VectorX::Zero(r);  // zero start: no closed-form hint, so the two solvers are independent
-    ceres::Problem problem(problem_options);
-    for (const auto& block : blocks) problem.AddResidualBlock(block.get(), loss.get(), w.data());
-    if (config.lambda > 0) problem.AddResidualBlock(&ridge, nullptr, w.data());
+    w.setZero();  // zero start: no closed-form hint, so the two solvers are independent
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
     if (summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE ||

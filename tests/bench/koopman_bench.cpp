@@ -65,6 +65,8 @@ void Identify200k(benchmark::State& state, const std::string& solver) {
     state.counters["regressors"] = result.regressors;
     state.counters["residual_rms"] = result.residual_rms;
     state.counters["condition_number"] = result.condition_number;
+    const auto& summary = result.model.fit()["solver_summary"];
+    if (summary.contains("iterations")) state.counters["ceres_iterations"] = summary["iterations"].get<double>();
     for (const auto& [phase, seconds] : result.timing.items()) state.counters[phase] = seconds.get<double>();
   }
 }
