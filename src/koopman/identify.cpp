@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -158,12 +159,17 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
   phase = std::chrono::steady_clock::now();
   MatrixX C = FitOutputMap(*lift, s, states, &c_how);
 
-  // Diagnostics from the normal equations: |Y - ΘW|² = |Y|² - 2 tr(W^T H) + tr(W^T G W).
-  double y2 = 0;
-  for (const auto& f : s.features)
-    if (f.cols() > 1) y2 += f.block(0, 1, s.p, f.cols() - 1).squaredNorm();
-  const double sse = std::max(0.0, y2 - 2.0 * (fit.W.transpose() * cross).trace() +
-                                       (fit.W.transpose() * gram * fit.W).trace());
+  // The residual computed directly (the normal-equation shortcut |Y|² - 2 tr(W^T H) + ... loses
+  // everything to cancellation when the fit is exact), in column chunks to bound the temporary.
+  double sse = 0;
+  const MatrixX Wt = fit.W.transpose();
+  for (const auto& f : s.features) {
+    constexpr long kChunk = 4096;
+    for (long k0 = 0; k0 + 1 < f.cols(); k0 += kChunk) {
+      const long t = std::min(kChunk, f.cols() - 1 - k0);
+      sse += (f.block(0, k0 + 1, s.p, t) - Wt * f.middleCols(k0, t)).squaredNorm();
+    }
+  }
   Eigen::SelfAdjointEigenSolver<MatrixX> eig(gram, Eigen::EigenvaluesOnly);
   const VectorX ev = eig.eigenvalues().cwiseMax(0.0);
   const double cond = ev[0] > 0 ? std::sqrt(ev[ev.size() - 1] / ev[0]) : INFINITY;

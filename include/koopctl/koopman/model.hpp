@@ -65,7 +65,10 @@ class KoopmanModel {
   const MatrixX& B() const { return B_; }
   const MatrixX& C() const { return C_; }
   const std::vector<std::complex<double>>& eigenvalues() const { return eigenvalues_; }
-  /// Continuous-time generator: [[F, G], [0, 0]] = log([[A, B], [0, I]]) / dt, when it exists.
+  /// Continuous-time generator: [[F, G], [0, 0]] = log([[A, B], [0, I]]) / dt (principal log), the
+  /// inverse of the exact zero-order-hold discretization; with input_product terms G acts on φ held
+  /// over a step. Refused (has_generator() false, generator_reason() says why, "generator": null in
+  /// the JSON) when an eigenvalue of A is within 1e-8 of zero or of the negative real axis.
   bool has_generator() const { return has_generator_; }
   const MatrixX& F() const { return F_; }
   const MatrixX& G() const { return G_; }
