@@ -86,7 +86,8 @@ FitOutput FitCeres(const Snapshots& s, const IdentifyConfig& config) {
   options.num_threads = config.ceres.num_threads;
   options.function_tolerance = config.ceres.function_tolerance;
   options.gradient_tolerance = 1e-4 * config.ceres.function_tolerance;
-  options.parameter_tolerance = 1e-15;
+  options.parameter_tolerance = 1e-12;
+  options.max_num_consecutive_invalid_steps = 10;
   // The problem is linear (or convex, for Huber): a huge first trust region makes the first
   // Levenberg–Marquardt step the Gauss–Newton step.
   options.initial_trust_region_radius = 1e12;
@@ -101,11 +102,14 @@ FitOutput FitCeres(const Snapshots& s, const IdentifyConfig& config) {
   int total_iterations = 0, not_converged = 0;
   double total_seconds = 0;
   std::string last_report;
+  // One problem serves every row: its residual blocks read the target of the current `row`, so
+  // only the parameter block is reset between rows (building 1e5+ blocks once, not p times).
+  VectorX w = VectorX::Zero(r);
+  ceres::Problem problem(problem_options);
+  for (const auto& block : blocks) problem.AddResidualBlock(block.get(), loss.get(), w.data());
+  if (config.lambda > 0) problem.AddResidualBlock(&ridge, nullptr, w.data());
   for (row = 0; row < s.p; ++row) {
-    VectorX w = VectorX::Zero(r);  // zero start: no closed-form hint, so the two solvers are independent
-    ceres::Problem problem(problem_options);
-    for (const auto& block : blocks) problem.AddResidualBlock(block.get(), loss.get(), w.data());
-    if (config.lambda > 0) problem.AddResidualBlock(&ridge, nullptr, w.data());
+    w.setZero();  // zero start: no closed-form hint, so the two solvers are independent
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
     if (summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE ||
