@@ -37,11 +37,12 @@ Json Identify(const IdentifyArgs& args) {
       io::ReadTrajectories(args.data, StateColumns(config), InputColumns(config));
   const koopman::IdentifyResult result = koopman::Identify(data, config);
   Json model = ModelReport(result);
-  model["koopctl_version"] = kVersion;
-  model["config"] = config.ToJson();
+  // Provenance lives under "fit": the model loader accepts only the model's own keys elsewhere.
   Json files = Json::array();
   for (const auto& d : args.data) files.push_back(d.string());
-  model["data"] = files;
+  model["fit"]["data"] = files;
+  model["fit"]["config"] = config.ToJson();
+  model["fit"]["koopctl_version"] = kVersion;
   io::OutputSet out;
   out.AddJson(args.out, model);
   out.Commit();

@@ -103,7 +103,14 @@ Vec2 ModelSpaceKfosmc::Compute(const ControlInput& in) {
   const Vec4 y_d(in.q_ref[0], in.q_ref[1], in.dq_ref[0], in.dq_ref[1]);
   const Vec4 dy_d(in.dq_ref[0], in.dq_ref[1], in.ddq_ref[0], in.ddq_ref[1]);
   const Vec4 e = y_d - y;
-  const Vec4 de = dy_d - (K_ * y + u_);  // ė_k from the model with the input still held
+  // Under the law ẏ = K y + u = ẏ_d + w, so ė_k = -w; w is affine in the ė_k it is given (the
+  // newest GL term of D^μ ė enters with weight 1), w(ė) = w(0) + J ė with J diagonal. Solving
+  // ė = -w(ė) at each sample makes the sampled law consistent; feeding back the previous sample's
+  // ė instead gives a loop gain α T^-μ ≫ 1 on this first-order model, which diverges at once.
+  FractionalSurface<4> at_zero(surface_), at_one(surface_);
+  const Vec4 w0 = at_zero.Update(e, Vec4::Zero(), e);
+  const Vec4 J = at_one.Update(e, Vec4::Ones(), e) - w0;
+  const Vec4 de = -w0.cwiseQuotient(Vec4::Ones() + J);
   u_ = dy_d - K_ * y + surface_.Update(e, de, e);  // eqs. (40)–(42), corrected unless "paper"
   return u_.head<2>();
 }
