@@ -107,18 +107,11 @@ Problem LoadProblem(const std::filesystem::path& path, const std::vector<std::st
   }
   const control::ControllerContext context{p.plant, p.simulation.control_period,
                                            p.simulation.t_final, p.base_dir, options.build_model};
-  for (const auto& name : names) {
-    ConfigNode spec = controllers.Child(name);  // every controller is validated, selected or not
-    auto controller = control::MakeController(spec, context);
-    if (std::find(selected.begin(), selected.end(), name) != selected.end()) {
-      p.controllers.push_back({name, std::move(controller)});
-    }
+  // Only the selected controllers are built: building one may run an inline model recipe.
+  for (const auto& name : selected) {
+    ConfigNode spec = controllers.Child(name);
+    p.controllers.push_back({name, control::MakeController(spec, context)});
   }
-  // Keep the order the user asked for.
-  std::stable_sort(p.controllers.begin(), p.controllers.end(), [&](const auto& a, const auto& b) {
-    return std::find(selected.begin(), selected.end(), a.name) <
-           std::find(selected.begin(), selected.end(), b.name);
-  });
   top.Finish();
   return p;
 }

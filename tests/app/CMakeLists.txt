@@ -1,2 +1,4 @@
-koopctl_add_test(app ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cpp)
+koopctl_add_test(app
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/koopman_cli_test.cpp)
 add_dependencies(app_test koopctl_cli)

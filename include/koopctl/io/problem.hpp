@@ -1,8 +1,8 @@
 #pragma once
 // Problem files (DESIGN.md, contract keys): name, description, plant, initial_state, reference,
 // disturbance, simulation, controllers, report. `--set path=value` overrides are applied to the
-// JSON before anything is read; everything is validated (and every controller built) before a
-// command writes any output.
+// JSON before anything is read; everything is validated (and the selected controllers built)
+// before a command writes any output.
 
 #include <filesystem>
 #include <functional>
@@ -47,7 +47,7 @@ void ApplyOverride(Json& problem, const std::string& assignment);
 
 struct LoadOptions {
   /// Controllers to run, by name, in that order; empty = all. An unknown name is an error
-  /// listing the available ones. Every controller is validated, selected or not.
+  /// listing the available ones. Only the selected controllers are built (and validated).
   std::vector<std::string> only;
   /// Builds inline KFOSMC model recipes (control::ControllerContext::build_model).
   decltype(control::ControllerContext::build_model) build_model;

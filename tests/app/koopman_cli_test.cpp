@@ -1,0 +1,157 @@
+// End-to-end checks of collect → identify → validate and of KFOSMC on the arm.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "cli_helpers.hpp"
+#include "koopctl/core/config.hpp"
+#include "koopctl/core/csv.hpp"
+
+namespace koopctl {
+namespace {
+
+using testing::ReadText;
+using testing::RunCli;
+using testing::ScratchDir;
+using testing::SourcePath;
+
+// A collect problem over the paper's workspace (the arm of problems/paper_2dof.json).
+const char* kCollectProblem = R"({
+  "name": "arm_collect",
+  "plant": {"type": "two_link_arm"},
+  "initial_state": {"q": [0, 0]},
+  "reference": {"type": "constant", "value": [0, 0]},
+  "simulation": {"t_final": 1, "control_period": 1e-3},
+  "controllers": {"free": {"type": "none"}},
+  "collect": {
+    "episodes": 30, "samples": 800, "sample_time": 0.002, "seed": 1,
+    "initial_state": {"q_min": [-0.5, -0.5], "q_max": [2.5, 1.5], "dq_min": [-1, -1], "dq_max": [1, 1]},
+    "set_point": {"q_min": [-0.5, -0.5], "q_max": [2.5, 1.5]},
+    "stabilizer": {"kp": [60, 30], "kd": [15, 8], "gravity_compensation": true},
+    "excitation": {"type": "multisine", "amplitude": [15, 6], "bandwidth": 30, "components": 24}
+  }
+})";
+
+void WriteFile(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+TEST(CliKoopmanTest, RecommendedConfigBeatsPlainDmdOnHeldOutEpisodes) {
+  const auto dir = ScratchDir("koopman_flow");
+  WriteFile(dir / "collect.json", kCollectProblem);
+  WriteFile(dir / "dmd.json", R"({"method": "dmd", "state": ["q1","q2","dq1","dq2"], "input": ["tau1","tau2"]})");
+  const std::string collect = "collect " + (dir / "collect.json").string();
+  ASSERT_EQ(RunCli(collect + " --out " + (dir / "train.csv").string()).status, 0);
+  // Held-out episodes: another seed.
+  const auto r = RunCli(collect + " --set collect.seed=2 --set collect.episodes=10 --out " + (dir / "test.csv").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const CsvTable train = ReadCsv(dir / "train.csv");
+  EXPECT_EQ(train.rows(), 30 * 800);
+  EXPECT_TRUE(train.HasColumn("episode"));
+
+  for (const auto& [name, config] : {std::pair<std::string, std::string>{"dmd", (dir / "dmd.json").string()},
+                                     {"rec", SourcePath("problems/arm_identify.json")}}) {
+    const auto model = (dir / (name + "_model.json")).string();
+    const auto fit = RunCli("identify " + (dir / "train.csv").string() + " --config " + config + " --out " + model);
+    ASSERT_EQ(fit.status, 0) << fit.err;
+    const auto val = RunCli("validate " + model + " " + (dir / "test.csv").string() + " --horizon 1 --out " +
+                            (dir / (name + "_val.json")).string());
+    ASSERT_EQ(val.status, 0) << val.err;
+  }
+  const Json dmd = Json::parse(ReadText(dir / "dmd_val.json"));
+  const Json rec = Json::parse(ReadText(dir / "rec_val.json"));
+  ASSERT_EQ(dmd["names"][2], "dq1");
+  for (int i : {2, 3}) {
+    const double ratio = dmd["nrmse"][i].get<double>() / rec["nrmse"][i].get<double>();
+    std::cout << "one-step nrmse of " << dmd["names"][i].get<std::string>() << ": dmd "
+              << dmd["nrmse"][i] << ", recommended " << rec["nrmse"][i] << " (" << ratio << "x)\n";
+    EXPECT_GE(ratio, 4.0);  // the issue's bar; measured about 11x
+  }
+  // The saved model is the contract's.
+  const Json model = Json::parse(ReadText(dir / "rec_model.json"));
+  for (const char* key : {"method", "dt", "state_names", "input_names", "dictionary", "A", "B", "C", "eigenvalues", "fit"}) {
+    EXPECT_TRUE(model.contains(key)) << key;
+  }
+}
+
+TEST(CliKoopmanTest, KfosmcOnTheMismatchedArmTracksAtLeastAsWellAsFosmc) {
+  const auto dir = ScratchDir("payload");
+  const auto r = RunCli("simulate " + SourcePath("problems/payload_mismatch.json") + " --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json report = Json::parse(ReadText(dir / "report.json"));
+  const Json& fosmc = report["runs"][0];
+  const Json& kfosmc = report["runs"][1];
+  ASSERT_EQ(kfosmc["name"], "kfosmc");
+  EXPECT_EQ(kfosmc["acts_on"], "arm");
+  EXPECT_EQ(kfosmc["status"], "ok");
+  EXPECT_TRUE(std::filesystem::exists(dir / "kfosmc_model.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "kfosmc_data.csv"));
+  for (int i = 0; i < 2; ++i) {
+    const double f = fosmc["metrics"]["rmse"][i], k = kfosmc["metrics"]["rmse"][i];
+    std::cout << "joint " << i + 1 << " rmse: fosmc " << f << ", kfosmc " << k << "\n";
+    EXPECT_LE(k, 0.5 * f);  // the issue's target; measured 3.4x and 8.3x lower
+  }
+}
+
+TEST(CliKoopmanTest, ModelSpaceVariantIsLabelledAndTracksItsOwnModel) {
+  const auto dir = ScratchDir("model_space");
+  const auto r = RunCli("simulate " + SourcePath("problems/paper_2dof.json") +
+                        " --controllers kfosmc_model_space --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json run = Json::parse(ReadText(dir / "report.json"))["runs"][0];
+  EXPECT_EQ(run["acts_on"], "model");
+  EXPECT_NE(run["note"].get<std::string>().find("not the arm"), std::string::npos);
+  EXPECT_EQ(run["status"], "ok");
+  // The paper's claim holds on its own model (and only there): e(4 s) ≈ 0.
+  EXPECT_LT(std::abs(run["metrics"]["error_at"]["4"][0].get<double>()), 0.01);
+}
+
+struct BadData {
+  std::string name, csv, expected;
+};
+void PrintTo(const BadData& b, std::ostream* os) { *os << b.name; }
+
+class CliBadDataTest : public ::testing::TestWithParam<BadData> {};
+
+TEST_P(CliBadDataTest, IdentifyExitsTwoNamingTheRowAndWritesNothing) {
+  const auto dir = ScratchDir("bad_data_" + GetParam().name);
+  WriteFile(dir / "data.csv", GetParam().csv);
+  WriteFile(dir / "config.json", R"({"method": "edmdc", "dictionary": [{"type": "identity"}, {"type": "monomials", "degree": 2}]})");
+  const auto out = dir / "model.json";
+  const auto r = RunCli("identify " + (dir / "data.csv").string() + " --config " + (dir / "config.json").string() +
+                        " --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(GetParam().expected), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+const std::string kHeader = "t,q1,q2,dq1,dq2,tau1,tau2\n";
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliBadDataTest,
+    ::testing::Values(
+        BadData{"nan", kHeader + "0,0,0,0,0,0,0\n0.1,nan,0,0,0,0,0\n", "line 3, column q1: expected a finite number"},
+        BadData{"text", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,x,0,0,0\n", "line 3, column dq1: expected a finite number, got \"x\""},
+        BadData{"ragged", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0\n", "line 3: expected 7 cells"},
+        BadData{"backwards", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.05,0,0,0,0,0,0\n", "line 4, column t: time 0.05 does not increase"},
+        BadData{"nonuniform", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.3,0,0,0,0,0,0\n", "line 4, column t: step 0.19999999999999998 s differs from the sample time 0.1 s"},
+        BadData{"missing_column", "t,q1,q2,dq1,tau1,tau2\n0,0,0,0,0,0\n", "missing column \"dq2\""},
+        BadData{"duplicate_column", "t,q1,q1,q2,dq1,dq2,tau1,tau2\n", "duplicate column \"q1\""},
+        BadData{"too_few", kHeader + "0,0,0,0,0,0,0\n0.1,1,0,0,0,0,0\n0.2,0,1,0,0,0,0\n", "snapshot"}),
+    [](const auto& param_info) { return param_info.param.name; });
+
+TEST(CliKoopmanTest, DictionaryThatWouldExhaustMemoryIsRefused) {
+  const auto dir = ScratchDir("huge_dictionary");
+  std::string csv = kHeader;
+  for (int k = 0; k < 50; ++k) csv += std::to_string(0.01 * k) + ",0.1,0.2,0.3,0.4,0.5,0.6\n";
+  WriteFile(dir / "data.csv", csv);
+  WriteFile(dir / "config.json", R"({"method": "edmd", "dictionary": [{"type": "monomials", "degree": 400}]})");
+  const auto r = RunCli("identify " + (dir / "data.csv").string() + " --config " + (dir / "config.json").string() +
+                        " --out " + (dir / "model.json").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("degree"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "model.json"));
+}
+
+}  // namespace
+}  // namespace koopctl
