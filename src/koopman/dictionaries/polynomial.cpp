@@ -29,8 +29,13 @@ std::string MonomialName(const std::vector<int>& alpha, const std::vector<std::s
   for (size_t i = 0; i < alpha.size(); ++i) {
     if (alpha[i] == 0) continue;
     if (!s.empty()) s += "*";
-    s += prefix.empty() ? names[i] : prefix + "(" + names[i] + ")";
-    if (alpha[i] > 1) s += "^" + std::to_string(alpha[i]);
+    // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on `prefix + "(" + ...` here.
+    if (prefix.empty()) {
+      s += names[i];
+    } else {
+      s.append(prefix).append("(").append(names[i]).append(")");
+    }
+    if (alpha[i] > 1) s.append("^").append(std::to_string(alpha[i]));
   }
   return s;
 }
