@@ -9,6 +9,7 @@
 #include "koopctl/app/collect.hpp"
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/identify.hpp"
+#include "koopctl/app/reproduce.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/version.hpp"
 
@@ -61,6 +62,11 @@ int main(int argc, char** argv) {
   val->add_option("--horizon", validate.horizon, "Prediction horizon N in samples")->check(CLI::PositiveNumber);
   val->add_option("--out", validate.out, "Output report (JSON)")->required();
 
+  koopctl::app::ReproduceArgs reproduce;
+  auto* rep = app.add_subcommand("reproduce", "The seed paper's study: runs, variants, and a table of its claims");
+  rep->add_option("--problem", reproduce.problem, "The paper's problem file")->capture_default_str();
+  rep->add_option("--out", reproduce.out, "Output folder")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -78,6 +84,8 @@ int main(int argc, char** argv) {
       koopctl::app::Identify(identify);
     } else if (*val) {
       koopctl::app::Validate(validate);
+    } else if (*rep) {
+      koopctl::app::Reproduce(reproduce);
     }
   } catch (const koopctl::InputError& e) {
     std::cerr << e.what() << "\n";
