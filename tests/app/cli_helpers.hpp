@@ -4,6 +4,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -45,6 +48,15 @@ inline CliResult RunCli(const std::string& args) {
   r.err = ReadText(err_file);
   std::filesystem::remove(err_file);
   return r;
+}
+
+/// Bad input: exit status 2, exactly one line on stderr that contains `expected`, and nothing
+/// written at `out`.
+inline void ExpectBadInput(const CliResult& r, const std::string& expected, const std::filesystem::path& out) {
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out)) << out;
 }
 
 inline std::string SourcePath(const std::string& relative) {

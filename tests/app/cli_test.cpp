@@ -80,12 +80,7 @@ class CliBadInputTest : public ::testing::TestWithParam<BadInput> {};
 TEST_P(CliBadInputTest, ExitsTwoWithOneLineAndWritesNothing) {
   const auto dir = ScratchDir("bad_" + GetParam().name);
   const auto out = dir / "out";
-  const auto r = RunCli(GetParam().args + " --out " + out.string());
-  EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().expected), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(out / "report.json"));
-  EXPECT_FALSE(std::filesystem::exists(out));
+  testing::ExpectBadInput(RunCli(GetParam().args + " --out " + out.string()), GetParam().expected, out);
 }
 
 INSTANTIATE_TEST_SUITE_P(

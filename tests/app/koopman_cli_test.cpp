@@ -44,6 +44,10 @@ TEST(CliKoopmanTest, RecommendedConfigBeatsPlainDmdOnHeldOutEpisodes) {
   // Held-out episodes: another seed.
   const auto r = RunCli(collect + " --set collect.seed=2 --set collect.episodes=10 --out " + (dir / "test.csv").string());
   ASSERT_EQ(r.status, 0) << r.err;
+  // Same problem and seed, same bytes.
+  ASSERT_EQ(RunCli(collect + " --out " + (dir / "again.csv").string()).status, 0);
+  EXPECT_EQ(ReadText(dir / "train.csv"), ReadText(dir / "again.csv"));
+  EXPECT_NE(ReadText(dir / "train.csv").find("seed 1"), std::string::npos);
   const CsvTable train = ReadCsv(dir / "train.csv");
   EXPECT_EQ(train.rows(), 30 * 800);
   EXPECT_TRUE(train.HasColumn("episode"));
@@ -117,12 +121,9 @@ TEST_P(CliBadDataTest, IdentifyExitsTwoNamingTheRowAndWritesNothing) {
   WriteFile(dir / "data.csv", GetParam().csv);
   WriteFile(dir / "config.json", R"({"method": "edmdc", "dictionary": [{"type": "identity"}, {"type": "monomials", "degree": 2}]})");
   const auto out = dir / "model.json";
-  const auto r = RunCli("identify " + (dir / "data.csv").string() + " --config " + (dir / "config.json").string() +
-                        " --out " + out.string());
-  EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().expected), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(out));
+  testing::ExpectBadInput(RunCli("identify " + (dir / "data.csv").string() + " --config " +
+                                 (dir / "config.json").string() + " --out " + out.string()),
+                          GetParam().expected, out);
 }
 
 const std::string kHeader = "t,q1,q2,dq1,dq2,tau1,tau2\n";
@@ -145,12 +146,9 @@ TEST(CliKoopmanTest, DictionaryThatWouldExhaustMemoryIsRefused) {
   for (int k = 0; k < 50; ++k) csv += std::to_string(0.01 * k) + ",0.1,0.2,0.3,0.4,0.5,0.6\n";
   WriteFile(dir / "data.csv", csv);
   WriteFile(dir / "config.json", R"({"method": "edmd", "dictionary": [{"type": "monomials", "degree": 400}]})");
-  const auto r = RunCli("identify " + (dir / "data.csv").string() + " --config " + (dir / "config.json").string() +
-                        " --out " + (dir / "model.json").string());
-  EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find("degree"), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir / "model.json"));
+  testing::ExpectBadInput(RunCli("identify " + (dir / "data.csv").string() + " --config " +
+                                 (dir / "config.json").string() + " --out " + (dir / "model.json").string()),
+                          "degree", dir / "model.json");
 }
 
 }  // namespace

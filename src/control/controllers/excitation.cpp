@@ -51,7 +51,9 @@ class HeldRandom final : public ExcitationSignal {
     }
   }
   Vec2 Eval(double t) const override {
-    const long k = std::clamp<long>(static_cast<long>(std::floor(t / hold_)), 0,
+    // t is k·dt from the sample grid: without the nudge, t / hold lands just below a whole
+    // number at some switching times (0.3 / 0.1 = 2.9999999999999996) and switches a sample late.
+    const long k = std::clamp<long>(static_cast<long>(std::floor(t / hold_ + 1e-9)), 0,
                                     static_cast<long>(levels_.size()) - 1);
     return levels_[k];
   }
