@@ -25,7 +25,6 @@ Json ModelReport(const koopman::IdentifyResult& result) {
   fit["snapshots"] = result.snapshots;
   fit["regressors"] = result.regressors;
   fit["residual_rms"] = result.residual_rms;
-  fit["condition_number"] = result.condition_number;
   fit["rank"] = result.rank;
   return model;
 }

@@ -194,7 +194,9 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
                                   nlohmann::json{{"snapshots", s.pairs},
                                                  {"regressors", regressors},
                                                  {"residual_rms", std::sqrt(sse / std::max(1L, s.pairs))},
-                                                 {"condition_number", cond},
+                                                 // JSON has no infinity: a rank-deficient Θ says so instead.
+                                                 {std::isfinite(cond) ? "condition_number" : "rank_deficient",
+                                                  std::isfinite(cond) ? nlohmann::json(cond) : nlohmann::json(true)},
                                                  {"rank", config.method == Method::kDmd ? fit.rank : numerical_rank},
                                                  {"lambda", config.lambda},
                                                  {"loss", config.ToJson()["loss"]},
