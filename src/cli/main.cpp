@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   auto* val = app.add_subcommand("validate", "N-step prediction error of a model on trajectory CSVs");
   val->add_option("model", validate.model, "Model file (JSON)")->required();
   val->add_option("data", validate.data, "Trajectory CSV files")->required();
-  val->add_option("--horizon", validate.horizon, "Prediction horizon N in samples")->check(CLI::PositiveNumber);
+  val->add_option("--horizon", validate.horizon, "Prediction horizon N in samples")->check(CLI::Range(1, 100000000));
   val->add_option("--out", validate.out, "Output report (JSON)")->required();
 
   koopctl::app::ReproduceArgs reproduce;

@@ -21,7 +21,8 @@ std::shared_ptr<const model::ManipulatorPlant> NominalModel(ConfigNode& spec,
 
 fractional::Form ReadForm(ConfigNode& node, const std::string& key, fractional::Form fallback) {
   if (!node.Optional(key)) return fallback;
-  return fractional::ParseForm(node.String(key, std::nullopt), node.Where(key));
+  return fractional::ParseForm(node.String(key, std::nullopt, {"rl", "riemann_liouville", "caputo"}),
+                               node.Where(key));
 }
 
 void ReadFractional(ConfigNode& spec, FosmcParams& p, const ControllerContext& context) {
@@ -29,7 +30,8 @@ void ReadFractional(ConfigNode& spec, FosmcParams& p, const ControllerContext& c
   if (!spec.Optional("fractional")) return;
   ConfigNode f = spec.Child("fractional");
   p.fractional.method =
-      fractional::ParseMethod(f.String("method", fractional::ToString(p.fractional.method)), f.Where("method"));
+      fractional::ParseMethod(f.String("method", fractional::ToString(p.fractional.method), {"exact", "fast"}),
+                              f.Where("method"));
   p.fractional.tolerance = f.Number("tolerance", p.fractional.tolerance, Range::Open(0, 1));
   const Json* form_value = f.Optional("form");
   if (form_value && form_value->is_object()) {

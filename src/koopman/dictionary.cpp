@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "koopctl/core/config.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/koopman/dictionaries/concatenation.hpp"
 #include "dictionaries/builders.hpp"
@@ -52,15 +53,16 @@ std::unique_ptr<Dictionary> MakeDictionary(const nlohmann::json& spec, const Dic
   for (const auto& [name, builder] : Registry()) {
     if (name == type) return builder(spec, context);
   }
-  std::string best, known;
-  int best_distance = 1 << 30;
+  std::string known;
+  std::vector<std::string> names;
   for (const auto& [name, builder] : Registry()) {
     known += (known.empty() ? "" : ", ") + name;
-    const int d = internal::EditDistance(type, name);
-    if (d < best_distance) best_distance = d, best = name;
+    names.push_back(name);
   }
-  KOOPCTL_THROW(internal::Join(where, "type") << ": unknown dictionary type '" << type
-                                              << "' (did you mean '" << best << "'? known: " << known << ")");
+  const std::string best = NearestWord(type, names);
+  KOOPCTL_THROW(internal::Join(where, "type") << ": unknown dictionary type '" << type << "' ("
+                                              << (best.empty() ? "" : "did you mean '" + best + "'? ")
+                                              << "known: " << known << ")");
 }
 
 namespace internal {

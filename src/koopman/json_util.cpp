@@ -3,23 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "koopctl/core/config.hpp"
 #include "koopctl/core/error.hpp"
 
 namespace koopctl::koopman::internal {
-
-int EditDistance(const std::string& a, const std::string& b) {
-  std::vector<int> previous(b.size() + 1), current(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) previous[j] = static_cast<int>(j);
-  for (size_t i = 1; i <= a.size(); ++i) {
-    current[0] = static_cast<int>(i);
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const int substitute = previous[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      current[j] = std::min({previous[j] + 1, current[j - 1] + 1, substitute});
-    }
-    std::swap(previous, current);
-  }
-  return previous[b.size()];
-}
 
 void CheckKeys(const nlohmann::json& object, const std::vector<std::string>& allowed,
                const std::string& where) {
@@ -28,12 +15,7 @@ void CheckKeys(const nlohmann::json& object, const std::vector<std::string>& all
   KOOPCTL_THROW_UNLESS(object.is_object(), at << ": expected an object, got " << object.dump().substr(0, 80));
   for (const auto& item : object.items()) {
     if (std::find(allowed.begin(), allowed.end(), item.key()) != allowed.end()) continue;
-    std::string best;
-    int best_distance = 1 << 30;
-    for (const auto& key : allowed) {
-      const int d = EditDistance(item.key(), key);
-      if (d < best_distance) best_distance = d, best = key;
-    }
+    const std::string best = NearestWord(item.key(), allowed);
     std::ostringstream msg;
     msg << Join(where, item.key()) << ": unknown key '" << item.key() << "'";
     if (!best.empty()) msg << " (did you mean '" << best << "'?)";

@@ -12,9 +12,6 @@
 
 namespace koopctl::koopman::internal {
 
-/// Levenshtein distance, for "did you mean" suggestions.
-int EditDistance(const std::string& a, const std::string& b);
-
 /// Throws InputError unless `object` is a JSON object whose keys are all in `allowed`; an unknown
 /// key is reported with the nearest allowed key. `where` is "<source>: <key path>".
 void CheckKeys(const nlohmann::json& object, const std::vector<std::string>& allowed,
