@@ -50,6 +50,13 @@ inline CliResult RunCli(const std::string& args) {
   return r;
 }
 
+/// One bad-input case of a parameterized test: `input` is what the case feeds the command
+/// (arguments, or a file's content), `expected` a part of the one stderr line.
+struct BadCase {
+  std::string name, input, expected;
+};
+inline void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
 /// Bad input: exit status 2, exactly one line on stderr that contains `expected`, and nothing
 /// written at `out`.
 inline void ExpectBadInput(const CliResult& r, const std::string& expected, const std::filesystem::path& out) {

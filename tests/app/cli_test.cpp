@@ -69,37 +69,33 @@ TEST(CliSimulateTest, FosmcAtOneMillisecondIsReportedAsDiverged) {
   EXPECT_EQ(text.find("NaN"), std::string::npos);
 }
 
-struct BadInput {
-  std::string name, args, expected;
-};
+using testing::BadCase;
 
-void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
-
-class CliBadInputTest : public ::testing::TestWithParam<BadInput> {};
+class CliBadInputTest : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(CliBadInputTest, ExitsTwoWithOneLineAndWritesNothing) {
   const auto dir = ScratchDir("bad_" + GetParam().name);
   const auto out = dir / "out";
-  testing::ExpectBadInput(RunCli(GetParam().args + " --out " + out.string()), GetParam().expected, out);
+  testing::ExpectBadInput(RunCli(GetParam().input + " --out " + out.string()), GetParam().expected, out);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, CliBadInputTest,
     ::testing::Values(
-        BadInput{"negative_mass", "simulate " + kPaper + " --set plant.m1=-1",
+        BadCase{"negative_mass", "simulate " + kPaper + " --set plant.m1=-1",
                  "paper_2dof.json: plant.m1: expected a finite number > 0, got -1"},
-        BadInput{"unknown_key", "simulate " + kPaper + " --set plant.mass1=2",
+        BadCase{"unknown_key", "simulate " + kPaper + " --set plant.mass1=2",
                  "plant.mass1: unknown key (did you mean \"m1\"?)"},
-        BadInput{"zero_period", "simulate " + kPaper + " --set simulation.control_period=0",
+        BadCase{"zero_period", "simulate " + kPaper + " --set simulation.control_period=0",
                  "simulation.control_period: expected a finite number > 0, got 0"},
-        BadInput{"too_many_steps", "simulate " + kPaper + " --set simulation.t_final=1e5",
+        BadCase{"too_many_steps", "simulate " + kPaper + " --set simulation.t_final=1e5",
                  "more than max_steps"},
-        BadInput{"unknown_controller", "simulate " + kPaper + " --controllers pdi",
+        BadCase{"unknown_controller", "simulate " + kPaper + " --controllers pdi",
                  "no controller \"pdi\""},
-        BadInput{"missing_file", "simulate /nonexistent/problem.json", "cannot open the file"},
-        BadInput{"malformed_json", "simulate " + SourcePath("tests/app/data/malformed.json"),
+        BadCase{"missing_file", "simulate /nonexistent/problem.json", "cannot open the file"},
+        BadCase{"malformed_json", "simulate " + SourcePath("tests/app/data/malformed.json"),
                  "malformed.json: malformed JSON: parse error"},
-        BadInput{"bad_usage", "simulate", "problem is required"}),
+        BadCase{"bad_usage", "simulate", "problem is required"}),
     [](const auto& param_info) { return param_info.param.name; });
 
 }  // namespace

@@ -109,16 +109,13 @@ TEST(CliKoopmanTest, ModelSpaceVariantIsLabelledAndTracksItsOwnModel) {
   EXPECT_LT(std::abs(run["metrics"]["error_at"]["4"][0].get<double>()), 0.01);
 }
 
-struct BadData {
-  std::string name, csv, expected;
-};
-void PrintTo(const BadData& b, std::ostream* os) { *os << b.name; }
+using testing::BadCase;
 
-class CliBadDataTest : public ::testing::TestWithParam<BadData> {};
+class CliBadDataTest : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(CliBadDataTest, IdentifyExitsTwoNamingTheRowAndWritesNothing) {
   const auto dir = ScratchDir("bad_data_" + GetParam().name);
-  WriteFile(dir / "data.csv", GetParam().csv);
+  WriteFile(dir / "data.csv", GetParam().input);
   WriteFile(dir / "config.json", R"({"method": "edmdc", "dictionary": [{"type": "identity"}, {"type": "monomials", "degree": 2}]})");
   const auto out = dir / "model.json";
   testing::ExpectBadInput(RunCli("identify " + (dir / "data.csv").string() + " --config " +
@@ -130,14 +127,14 @@ const std::string kHeader = "t,q1,q2,dq1,dq2,tau1,tau2\n";
 INSTANTIATE_TEST_SUITE_P(
     Cases, CliBadDataTest,
     ::testing::Values(
-        BadData{"nan", kHeader + "0,0,0,0,0,0,0\n0.1,nan,0,0,0,0,0\n", "line 3, column q1: expected a finite number"},
-        BadData{"text", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,x,0,0,0\n", "line 3, column dq1: expected a finite number, got \"x\""},
-        BadData{"ragged", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0\n", "line 3: expected 7 cells"},
-        BadData{"backwards", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.05,0,0,0,0,0,0\n", "line 4, column t: time 0.05 does not increase"},
-        BadData{"nonuniform", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.3,0,0,0,0,0,0\n", "line 4, column t: step 0.19999999999999998 s differs from the sample time 0.1 s"},
-        BadData{"missing_column", "t,q1,q2,dq1,tau1,tau2\n0,0,0,0,0,0\n", "missing column \"dq2\""},
-        BadData{"duplicate_column", "t,q1,q1,q2,dq1,dq2,tau1,tau2\n", "duplicate column \"q1\""},
-        BadData{"too_few", kHeader + "0,0,0,0,0,0,0\n0.1,1,0,0,0,0,0\n0.2,0,1,0,0,0,0\n", "snapshot"}),
+        BadCase{"nan", kHeader + "0,0,0,0,0,0,0\n0.1,nan,0,0,0,0,0\n", "line 3, column q1: expected a finite number"},
+        BadCase{"text", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,x,0,0,0\n", "line 3, column dq1: expected a finite number, got \"x\""},
+        BadCase{"ragged", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0\n", "line 3: expected 7 cells"},
+        BadCase{"backwards", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.05,0,0,0,0,0,0\n", "line 4, column t: time 0.05 does not increase"},
+        BadCase{"nonuniform", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.3,0,0,0,0,0,0\n", "line 4, column t: step 0.19999999999999998 s differs from the sample time 0.1 s"},
+        BadCase{"missing_column", "t,q1,q2,dq1,tau1,tau2\n0,0,0,0,0,0\n", "missing column \"dq2\""},
+        BadCase{"duplicate_column", "t,q1,q1,q2,dq1,dq2,tau1,tau2\n", "duplicate column \"q1\""},
+        BadCase{"too_few", kHeader + "0,0,0,0,0,0,0\n0.1,1,0,0,0,0,0\n0.2,0,1,0,0,0,0\n", "snapshot"}),
     [](const auto& param_info) { return param_info.param.name; });
 
 TEST(CliKoopmanTest, DictionaryThatWouldExhaustMemoryIsRefused) {
