@@ -82,6 +82,8 @@ std::unique_ptr<Controller> MakeKfosmc(ConfigNode& spec, const ControllerContext
   const FosmcParams p = ReadFosmcParams(spec, context);
   const std::string mode = spec.String("mode", "arm", {"arm", "model_space"});
   const double regularization = spec.Number("regularization", 1e-9, Range::NonNegative());
+  std::optional<Vec2> torque_limit = spec.OptionalJoint("torque_limit", Range::Positive());
+  if (!torque_limit) torque_limit = context.plant->torque_limit();
   const Json& model = spec.Raw("model");
   if (model.is_object()) {
     KOOPCTL_THROW_UNLESS(mode == "arm", spec.Where("model") << ": an inline recipe builds an arm model; "
@@ -90,7 +92,7 @@ std::unique_ptr<Controller> MakeKfosmc(ConfigNode& spec, const ControllerContext
                          spec.Where("model") << ": an inline model recipe runs only under `koopctl simulate`");
     ConfigNode recipe = spec.Child("model");
     return std::make_unique<Kfosmc>(p, context.build_model(recipe, *context.plant), context.control_period,
-                                    regularization, spec.Location());
+                                    regularization, torque_limit, spec.Location());
   }
   KOOPCTL_THROW_UNLESS(model.is_string(), spec.Where("model") << ": expected a model file path or a recipe "
                                                                  "{\"collect\": ..., \"identify\": ...}, got "
@@ -112,7 +114,7 @@ std::unique_ptr<Controller> MakeKfosmc(ConfigNode& spec, const ControllerContext
   auto koopman_model =
       std::make_shared<const koopman::KoopmanModel>(koopman::KoopmanModel::FromJson(json, path.string()));
   return std::make_unique<Kfosmc>(p, std::move(koopman_model), context.control_period, regularization,
-                                  spec.Location());
+                                  torque_limit, spec.Location());
 }
 
 }  // namespace

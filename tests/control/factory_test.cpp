@@ -108,6 +108,14 @@ TEST(ControllerFactoryTest, KfosmcInvertsTheModelsInputGain) {
   EXPECT_NEAR((c->Compute(in) - expected).norm(), 0, 1e-7);
 }
 
+TEST(ControllerFactoryTest, KfosmcClampsToItsTorqueLimit) {
+  const std::string spec = R"({"type": "kfosmc", "torque_limit": [0.5, 0.25], "model": ")" +
+                           WriteDoubleIntegratorModel() + R"("})";
+  auto c = Make(spec);
+  const ControlInput in{0.0, Vec2(0.3, 0.1), Vec2(0.0, 0.2), Vec2(0.3, 0.1), Vec2(1, 1), Vec2(0.5, -0.5)};
+  EXPECT_EQ(c->Compute(in), Vec2(0.5, 0.25));  // unclamped: (10.5, 7.5)
+}
+
 TEST(ControllerFactoryTest, NominalModelCanDifferFromThePlant) {
   // A PID with acceleration output maps through its own model: a heavier nominal m2 gives a
   // different torque for the same input.

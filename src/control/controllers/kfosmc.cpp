@@ -27,8 +27,12 @@ FractionalSurface<4>::Params Broadcast(const FosmcParams& p) {
 }  // namespace
 
 Kfosmc::Kfosmc(const FosmcParams& params, std::shared_ptr<const koopman::KoopmanModel> model,
-               double period, double regularization, const std::string& where)
-    : model_(std::move(model)), regularization_(regularization), surface_(params.Surface(), period) {
+               double period, double regularization, std::optional<Vec2> torque_limit,
+               const std::string& where)
+    : model_(std::move(model)),
+      regularization_(regularization),
+      torque_limit_(torque_limit),
+      surface_(params.Surface(), period) {
   KOOPCTL_DEMAND(model_ != nullptr);
   const char* states[] = {"q1", "q2", "dq1", "dq2"};
   for (int i = 0; i < 4; ++i) state_index_[i] = IndexOf(model_->state_names(), states[i], where, "state");
@@ -82,7 +86,8 @@ Vec2 Kfosmc::Compute(const ControlInput& in) {
   }
   const Mat2 normal = G_hat.transpose() * G_hat;
   const double lambda = regularization_ * 0.5 * normal.trace();
-  return (normal + lambda * Mat2::Identity()).inverse() * (G_hat.transpose() * (v - f_hat));
+  const Vec2 tau = (normal + lambda * Mat2::Identity()).inverse() * (G_hat.transpose() * (v - f_hat));
+  return torque_limit_ ? Vec2(tau.cwiseMax(-*torque_limit_).cwiseMin(*torque_limit_)) : tau;
 }
 
 void Kfosmc::Reset() {

@@ -7,7 +7,8 @@
 // affine in the torque, x⁺ = f0(x) + G(x) τ (exact for EDMDc with input-product terms), so
 //   q̈ ≈ (q̇⁺ - q̇) / Δ = f̂(x) + Ĝ(x) τ,   f̂ = (f0_q̇ - q̇) / Δ,   Ĝ = G_q̇ / Δ,
 //   τ = (ĜᵀĜ + λ I)⁻¹ Ĝᵀ (v - f̂),  λ = regularization · trace(ĜᵀĜ) / 2,
-// regularized where Ĝ is ill-conditioned. The closed loop is simulated on the true nonlinear arm.
+// regularized where Ĝ is ill-conditioned, and clamped to ±torque_limit when one is set. The
+// closed loop is simulated on the true nonlinear arm.
 // Delay-embedded models read past states Δ apart from the controller's own history (Δ must then
 // be a whole number of control periods).
 //
@@ -19,6 +20,7 @@
 // It exists to reproduce the paper's figure honestly, and the report labels it so.
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "koopctl/control/controller.hpp"
@@ -32,7 +34,8 @@ class Kfosmc final : public Controller {
   /// The model's states must be q1, q2, dq1, dq2 and its inputs tau1, tau2 (any order); throws
   /// InputError naming `where` otherwise.
   Kfosmc(const FosmcParams& params, std::shared_ptr<const koopman::KoopmanModel> model,
-         double period, double regularization, const std::string& where);
+         double period, double regularization, std::optional<Vec2> torque_limit,
+         const std::string& where);
 
   Vec2 Compute(const ControlInput& in) override;
   void Reset() override;
@@ -44,6 +47,7 @@ class Kfosmc final : public Controller {
  private:
   std::shared_ptr<const koopman::KoopmanModel> model_;
   double regularization_;
+  std::optional<Vec2> torque_limit_;
   int state_index_[4];  // model state index of q1, q2, dq1, dq2
   int input_index_[2];  // model input index of tau1, tau2
   long stride_ = 1;     // control samples per model sample (delay models)
