@@ -9,6 +9,7 @@
 #include "koopctl/app/collect.hpp"
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/identify.hpp"
+#include "koopctl/app/plot.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/version.hpp"
 
@@ -61,6 +62,11 @@ int main(int argc, char** argv) {
   val->add_option("--horizon", validate.horizon, "Prediction horizon N in samples")->check(CLI::PositiveNumber);
   val->add_option("--out", validate.out, "Output report (JSON)")->required();
 
+  koopctl::app::PlotArgs plot;
+  auto* plt = app.add_subcommand("plot", "Draw the paper's figures (gnuplot) from a simulate report");
+  plt->add_option("report", plot.report, "Report file (report.json)")->required();
+  plt->add_option("--out", plot.out, "Output folder: <figure>.png, <figure>.gp, figures.md")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -78,6 +84,8 @@ int main(int argc, char** argv) {
       koopctl::app::Identify(identify);
     } else if (*val) {
       koopctl::app::Validate(validate);
+    } else if (*plt) {
+      koopctl::app::Plot(plot);
     }
   } catch (const koopctl::InputError& e) {
     std::cerr << e.what() << "\n";

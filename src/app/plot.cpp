@@ -1,0 +1,340 @@
+#include "koopctl/app/plot.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "koopctl/core/csv.hpp"
+#include "koopctl/core/error.hpp"
+#include "koopctl/io/output.hpp"
+#include "koopctl/report/gnuplot.hpp"
+
+namespace koopctl::app {
+namespace {
+
+namespace fs = std::filesystem;
+using report::GnuplotQuote;
+
+// The trajectory contract's columns; the sliding surfaces s1, s2 are optional.
+const std::vector<std::string> kRequiredColumns{"t",    "q1",   "q2",     "dq1",   "dq2",
+                                                "tau1", "tau2", "q1_ref", "q2_ref"};
+
+// Okabe–Ito colours: told apart with the common colour-vision deficiencies. Black is kept for the
+// reference. A run keeps its colour in every figure (indexed by its place in the report).
+const char* const kColors[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                               "#E69F00", "#56B4E9", "#882255"};
+
+struct Run {
+  std::string name, label;
+  bool model_space = false, diverged = false;
+  double t_end = 0;
+  std::string path;  ///< the CSV as the scripts name it: relative to DIR where possible
+  CsvTable table;
+  const std::vector<double>& Col(const std::string& c) const { return table.columns[table.Column(c)]; }
+};
+
+enum class Kind { kTracking, kError, kPlain };
+
+struct Figure {
+  std::string name, title, ylabel, column, paper;
+  std::string what;  ///< the caption's subject
+  Kind kind;
+  bool optional;  ///< drawn only for the runs that have the column (surfaces)
+};
+
+std::string Short(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4g", v);
+  return buffer;
+}
+
+std::vector<Figure> Figures() {
+  std::vector<Figure> figures;
+  for (const std::string j : {"1", "2"}) {
+    figures.push_back({"tracking_q" + j, "Joint " + j + ": angle q" + j + " and its reference",
+                       "q" + j + " [rad]", "q" + j, "paper Fig. 3",
+                       "joint " + j + " angle q" + j + " [rad] with the reference q" + j + "_ref (dashed)",
+                       Kind::kTracking, false});
+  }
+  for (const std::string j : {"1", "2"}) {
+    figures.push_back({"error_q" + j, "Joint " + j + ": tracking error e" + j + " = q" + j + "_ref - q" + j,
+                       "e" + j + " [rad]", "q" + j, "paper Fig. 4",
+                       "joint " + j + " tracking error e" + j + " = q" + j + "_ref - q" + j + " [rad]",
+                       Kind::kError, false});
+  }
+  for (const std::string j : {"1", "2"}) {
+    figures.push_back({"velocity_dq" + j, "Joint " + j + ": velocity dq" + j, "dq" + j + " [rad/s]",
+                       "dq" + j, "paper Fig. 5", "joint " + j + " velocity dq" + j + " [rad/s]",
+                       Kind::kPlain, false});
+  }
+  for (const std::string j : {"1", "2"}) {
+    figures.push_back({"torque_tau" + j, "Joint " + j + ": control signal tau" + j,
+                       "tau" + j + " [N·m]", "tau" + j, "paper Fig. 6",
+                       "joint " + j + " control signal tau" + j + " [N·m]", Kind::kPlain, false});
+  }
+  for (const std::string j : {"1", "2"}) {
+    figures.push_back({"surface_s" + j, "Joint " + j + ": sliding surface s" + j,
+                       "s" + j + " (sliding surface)", "s" + j, "not in the paper",
+                       "joint " + j + " sliding surface s" + j + " of the sliding-mode runs",
+                       Kind::kPlain, true});
+  }
+  return figures;
+}
+
+std::string StringKey(const Json& run, const std::string& key, const std::string& where,
+                      std::optional<std::string> fallback) {
+  if (!run.contains(key) && fallback) return *fallback;
+  KOOPCTL_THROW_UNLESS(run.contains(key), where << "." << key << ": missing (expected a string)");
+  KOOPCTL_THROW_UNLESS(run[key].is_string() && !run[key].get<std::string>().empty(),
+                       where << "." << key << ": expected a non-empty string, got " << run[key].dump());
+  return run[key].get<std::string>();
+}
+
+// Relative to DIR so that DIR and the report's folder can move together (results/paper/...).
+std::string ScriptPath(const fs::path& file, const fs::path& out) {
+  const fs::path absolute = fs::weakly_canonical(fs::absolute(file));
+  const fs::path relative = absolute.lexically_relative(out);
+  return (relative.empty() ? absolute : relative).generic_string();
+}
+
+std::vector<Run> LoadRuns(const fs::path& report_path, const Json& report, const fs::path& out) {
+  const std::string file = report_path.string();
+  KOOPCTL_THROW_UNLESS(report.is_object() && report.contains("runs") && report["runs"].is_array() &&
+                           !report["runs"].empty(),
+                       file << ": runs: expected a non-empty array of runs (a report written by "
+                               "koopctl simulate)");
+  std::vector<Run> runs;
+  for (size_t i = 0; i < report["runs"].size(); ++i) {
+    const Json& entry = report["runs"][i];
+    const std::string where = file + ": runs[" + std::to_string(i) + "]";
+    KOOPCTL_THROW_UNLESS(entry.is_object(), where << ": expected an object, got " << entry.dump());
+    Run run;
+    run.name = StringKey(entry, "name", where, std::nullopt);
+    const std::string trajectory = StringKey(entry, "trajectory", where, std::nullopt);
+    const std::string acts_on = StringKey(entry, "acts_on", where, "arm");
+    KOOPCTL_THROW_UNLESS(acts_on == "arm" || acts_on == "model",
+                         where << ".acts_on: expected \"arm\" or \"model\", got \"" << acts_on << "\"");
+    run.model_space = acts_on == "model";
+    run.diverged = StringKey(entry, "status", where, "ok") == "diverged";
+    const fs::path csv = report_path.parent_path() / trajectory;
+    KOOPCTL_THROW_UNLESS(fs::is_regular_file(csv), where << ".trajectory: cannot open the file \""
+                                                         << csv.string() << "\"");
+    run.table = ReadCsv(csv);
+    for (const auto& column : kRequiredColumns) run.table.Column(column);  // throws naming both
+    run.t_end = entry.contains("t_end") && entry["t_end"].is_number() ? entry["t_end"].get<double>()
+                                                                      : run.Col("t").back();
+    run.label = run.name + (run.model_space ? " (model, not arm)" : "") +
+                (run.diverged ? " (diverged at t = " + Short(run.t_end) + " s)" : "");
+    run.path = ScriptPath(csv, out);
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+// The figure's y values of one run (the reference too when `reference`).
+std::vector<double> Values(const Figure& f, const Run& run, bool reference = false) {
+  if (reference) return run.Col(f.column + "_ref");
+  std::vector<double> y = run.Col(f.column);
+  if (f.kind == Kind::kError) {
+    const auto& ref = run.Col(f.column + "_ref");
+    for (size_t k = 0; k < y.size(); ++k) y[k] = ref[k] - y[k];
+  }
+  return y;
+}
+
+// A y range fitted to the completed runs, only when a diverged run leaves it: gnuplot's autoscale
+// reads better otherwise, but would flatten every other curve under a blow-up.
+std::optional<std::pair<double, double>> FittedRange(const Figure& f, const std::vector<const Run*>& runs) {
+  double lo = 0, hi = 0;
+  bool any = false;
+  const auto extend = [&](const std::vector<double>& v) {
+    const auto [mn, mx] = std::minmax_element(v.begin(), v.end());
+    lo = any ? std::min(lo, *mn) : *mn;
+    hi = any ? std::max(hi, *mx) : *mx;
+    any = true;
+  };
+  for (const Run* run : runs) {
+    if (run->diverged) continue;
+    extend(Values(f, *run));
+    if (f.kind == Kind::kTracking) extend(Values(f, *run, true));
+  }
+  if (!any) return std::nullopt;
+  bool escapes = false;
+  for (const Run* run : runs) {
+    if (!run->diverged) continue;
+    for (double v : Values(f, *run)) escapes = escapes || v < lo || v > hi;
+  }
+  if (!escapes) return std::nullopt;
+  const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(1.0, std::abs(hi)) * 0.1;
+  return std::make_pair(lo - pad, hi + pad);
+}
+
+struct Rendered {
+  std::string script, caption;
+};
+
+Rendered Draw(const Figure& f, const std::vector<const Run*>& runs, const std::vector<Run>& all,
+              const std::string& terminal, const std::string& source) {
+  const auto color = [&](const Run* run) { return kColors[(run - all.data()) % std::size(kColors)]; };
+  double t0 = runs.front()->Col("t").front(), t1 = runs.front()->Col("t").back();
+  const Run* longest = runs.front();  // its reference covers the whole time axis
+  for (const Run* run : runs) {
+    t0 = std::min(t0, run->Col("t").front());
+    if (run->Col("t").back() > t1) t1 = run->Col("t").back(), longest = run;
+  }
+  const auto range = FittedRange(f, runs);
+  std::ostringstream s;
+  s << "# koopctl plot: " << f.title << " (" << f.paper << ")\n"
+    << "# From " << source << "; re-run from this folder: gnuplot " << f.name << ".gp\n"
+    << "set encoding utf8\n"
+    // noenhanced: run names such as kfosmc_model_space must not turn "_" into subscripts.
+    << "set terminal " << terminal << " size 900,500 noenhanced font 'Sans,10'\n"
+    << "set output " << GnuplotQuote(f.name + ".png") << "\n"
+    << "set datafile separator comma\n"
+    << "set datafile columnheaders\n"  // columns by name, whatever their order in the CSV
+    << "set title " << GnuplotQuote(f.title) << "\n"
+    << "set xlabel 't [s]'\n"
+    << "set ylabel " << GnuplotQuote(f.ylabel) << "\n"
+    << "set grid\n"
+    << "set key below center horizontal Left reverse spacing 1.1 width 2\n";
+  if (t1 > t0) s << "set xrange [" << FormatDouble(t0) << ":" << FormatDouble(t1) << "]\n";
+  if (range) s << "set yrange [" << FormatDouble(range->first) << ":" << FormatDouble(range->second) << "]\n";
+  for (const Run* run : runs) {
+    if (!run->diverged) continue;
+    s << "set arrow from " << FormatDouble(run->t_end) << ", graph 0 to " << FormatDouble(run->t_end)
+      << ", graph 1 nohead dt 3 lc rgb '" << color(run) << "'\n";
+  }
+  const std::string y = f.kind == Kind::kError
+                            ? "(column('" + f.column + "_ref') - column('" + f.column + "'))"
+                            : GnuplotQuote(f.column);
+  std::vector<std::string> clauses;
+  for (const Run* run : runs) {
+    // Each run a little thinner than the one before, so that a run hidden under a later one with
+    // the same curve (FOSMC and KFOSMC on the arm) still shows as a rim.
+    const double width = std::max(1.0, 2.6 - 0.4 * static_cast<double>(run - all.data()));
+    clauses.push_back(GnuplotQuote(run->path) + " using 't':" + y + " with lines lw " + Short(width) +
+                      " lc rgb '" + color(run) + "' title " + GnuplotQuote(run->label));
+  }
+  if (f.kind == Kind::kTracking) {
+    clauses.push_back(GnuplotQuote(longest->path) + " using 't':'" + f.column +
+                      "_ref' with lines lw 1.5 dt 2 lc rgb 'black' title 'reference " + f.column + "_ref'");
+  }
+  s << "plot ";
+  for (size_t i = 0; i < clauses.size(); ++i) s << (i ? ", \\\n     " : "") << clauses[i];
+  s << "\n";
+
+  std::string names;
+  bool model_space = false;
+  for (const Run* run : runs) {
+    names += (names.empty() ? "" : ", ") + run->label;
+    model_space = model_space || run->model_space;
+  }
+  std::string caption = f.what + " over t [s] (" + f.paper + "); runs: " + names + ".";
+  if (model_space) {
+    caption += f.column.rfind("tau", 0) == 0
+                   ? " For model-space runs the curve is the linear model's input u (acceleration level), not a torque."
+                   : " Model-space runs show the linear Koopman model's state, not the arm.";
+  }
+  if (range) caption += " The y range is fitted to the runs that completed.";
+  return {s.str(), caption};
+}
+
+std::string ReadBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in.good()) throw RunError(path.string() + ": gnuplot reported success but wrote no figure");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// The rendering folder beside DIR. Being DIR's sibling, it reaches the CSVs by the same relative
+// paths as DIR does. Removed on destruction, with any parent folders it had to create unless the
+// outputs were committed into them.
+class ScratchFolder {
+ public:
+  explicit ScratchFolder(const fs::path& out)
+      : path_(out.parent_path() / Name(out)) {
+    for (fs::path p = out.parent_path(); !p.empty() && !fs::exists(p); p = p.parent_path()) created_ = p;
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+    fs::create_directories(path_, ec);
+    if (ec) throw RunError(path_.string() + ": cannot create the folder: " + ec.message());
+  }
+  ~ScratchFolder() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+    if (!keep_parents_ && !created_.empty()) fs::remove_all(created_, ec);
+  }
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  const fs::path& path() const { return path_; }
+  void KeepParents() { keep_parents_ = true; }
+
+ private:
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "." + std::string here.
+  static std::string Name(const fs::path& out) {
+    std::string name = ".";
+    name += out.filename().string();
+    name += ".plot-tmp-";
+    name += std::to_string(::getpid());
+    return name;
+  }
+
+  fs::path path_, created_;
+  bool keep_parents_ = false;
+};
+
+}  // namespace
+
+Json Plot(const PlotArgs& args) {
+  const Json report = ReadJsonFile(args.report);
+  fs::path out = fs::absolute(args.out);
+  if (out.filename().empty()) out = out.parent_path();  // "figs/"
+  out = fs::weakly_canonical(out);
+  KOOPCTL_THROW_UNLESS(out.has_parent_path() && out != out.root_path(),
+                       args.out.string() << ": --out must name a folder below the root");
+  KOOPCTL_THROW_UNLESS(!fs::exists(out) || fs::is_directory(out),
+                       args.out.string() << ": --out exists and is not a folder");
+  const std::vector<Run> runs = LoadRuns(args.report, report, out);
+  const std::string source = ScriptPath(args.report, out);
+
+  const std::string terminal = report::PngTerminal();
+  std::vector<std::pair<Figure, Rendered>> figures;
+  for (const Figure& f : Figures()) {
+    std::vector<const Run*> shown;
+    for (const Run& run : runs) {
+      if (!f.optional || run.table.HasColumn(f.column)) shown.push_back(&run);
+    }
+    if (!shown.empty()) figures.emplace_back(f, Draw(f, shown, runs, terminal, source));
+  }
+
+  ScratchFolder scratch(out);
+  // loadpath: a CSV inside DIR itself (plot --out the report's folder) is then found from the
+  // scratch folder too; gnuplot looks there only for files missing from the working folder.
+  const std::vector<std::string> pre{"set loadpath " + GnuplotQuote(out.string())};
+  io::OutputSet outputs;
+  std::ostringstream md;
+  md << "# Figures\n\nFrom `" << source << "` by `koopctl plot`. Each figure has its gnuplot script "
+     << "beside it; re-run one from this folder with `gnuplot NAME.gp`.\n\n";
+  Json summary = {{"figures", Json::array()}};
+  for (const auto& [f, rendered] : figures) {
+    const std::string gp = f.name + ".gp", png = f.name + ".png";
+    std::ofstream(scratch.path() / gp, std::ios::binary) << rendered.script;
+    report::RenderScript(scratch.path(), gp, pre);
+    outputs.Add(out / gp, rendered.script);
+    outputs.Add(out / png, ReadBytes(scratch.path() / png));
+    md << "- [" << png << "](" << png << ") ([script](" << gp << ")): " << rendered.caption << "\n";
+    summary["figures"].push_back({{"name", f.name}, {"png", png}, {"script", gp}, {"caption", rendered.caption}});
+  }
+  outputs.Add(out / "figures.md", md.str());
+  outputs.Commit();
+  scratch.KeepParents();
+  return summary;
+}
+
+}  // namespace koopctl::app
