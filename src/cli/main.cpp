@@ -10,6 +10,7 @@
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/identify.hpp"
 #include "koopctl/app/reproduce.hpp"
+#include "koopctl/app/plot.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/version.hpp"
 
@@ -66,6 +67,10 @@ int main(int argc, char** argv) {
   auto* rep = app.add_subcommand("reproduce", "The seed paper's study: runs, variants, and a table of its claims");
   rep->add_option("--problem", reproduce.problem, "The paper's problem file")->capture_default_str();
   rep->add_option("--out", reproduce.out, "Output folder")->capture_default_str();
+  koopctl::app::PlotArgs plot;
+  auto* plt = app.add_subcommand("plot", "Draw the paper's figures (gnuplot) from a simulate report");
+  plt->add_option("report", plot.report, "Report file (report.json)")->required();
+  plt->add_option("--out", plot.out, "Output folder: <figure>.png, <figure>.gp, figures.md")->required();
 
   try {
     app.parse(argc, argv);
@@ -86,6 +91,8 @@ int main(int argc, char** argv) {
       koopctl::app::Validate(validate);
     } else if (*rep) {
       koopctl::app::Reproduce(reproduce);
+    } else if (*plt) {
+      koopctl::app::Plot(plot);
     }
   } catch (const koopctl::InputError& e) {
     std::cerr << e.what() << "\n";
