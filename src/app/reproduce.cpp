@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "koopctl/app/commands.hpp"
+#include "koopctl/app/plot.hpp"
 #include "koopctl/control/controllers/zero_torque.hpp"
 #include "koopctl/core/csv.hpp"
 #include "koopctl/core/error.hpp"
@@ -167,7 +168,7 @@ Json Reproduce(const ReproduceArgs& args) {
   }
   md << "\n## Runs (20 s unless diverged)\n\n" << MetricsTable(rows)
      << "\nRuns that act on the model (`kfosmc_model_space`) report the model's state and input, not "
-        "the arm's.\n";
+        "the arm's.\n\nFigures (the paper's Figs. 3-6): `figures/`, listed in `figures/figures.md`.\n";
 
   Json out;
   out["koopctl_version"] = kVersion;
@@ -176,6 +177,8 @@ Json Reproduce(const ReproduceArgs& args) {
   out["claims"] = claims;
   out["variants"] = variants;
   out["energy_drift"] = {{"lagrange", drift_lagrange}, {"paper", drift_paper}};
+  const Json figures = Plot({args.out / "report.json", args.out / "figures"});
+  out["figures"] = figures;
   io::OutputSet files;
   files.AddJson(args.out / "reproduction.json", out);
   files.Add(args.out / "claims.md", md.str());

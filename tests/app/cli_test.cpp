@@ -118,6 +118,7 @@ TEST(CliReproduceTest, WritesTheClaimsTableBesideTheRuns) {
   EXPECT_NE(claims.find("| pid | arm | ok | 0.850, 0.205 |"), std::string::npos) << claims;
   EXPECT_TRUE(std::filesystem::exists(dir / "report.json"));
   EXPECT_TRUE(std::filesystem::exists(dir / "kfosmc_model.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "figures" / "tracking_q1.png"));
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 // 3. A table of the quantities the paper's figures show (error at 4 s, IAE, RMSE, peak and
 //    integrated torque) beside each of its claims, with a verdict: DIR/claims.md, printed to
 //    stdout, and DIR/reproduction.json.
+// 4. The paper's figures (Figs. 3–6) from the report: DIR/figures (see plot.hpp).
 
 #include <filesystem>
 

@@ -1,0 +1,16 @@
+# koopctl plot: Joint 2: sliding surface s2 (not in the paper)
+# From ../report.json; re-run from this folder: gnuplot surface_s2.gp
+set encoding utf8
+set terminal pngcairo size 900,500 noenhanced font 'Sans,10'
+set output 'surface_s2.png'
+set datafile separator comma
+set datafile columnheaders
+set title 'Joint 2: sliding surface s2'
+set xlabel 't [s]'
+set ylabel 's2 (sliding surface)'
+set grid
+set key below center horizontal Left reverse spacing 1.1 width 2
+set xrange [0:20]
+plot '../fosmc.csv' using 't':'s2' with lines lw 2.2 lc rgb '#D55E00' title 'fosmc', \
+     '../kfosmc.csv' using 't':'s2' with lines lw 1.8 lc rgb '#009E73' title 'kfosmc', \
+     '../kfosmc_model_space.csv' using 't':'s2' with lines lw 1.4 lc rgb '#CC79A7' title 'kfosmc_model_space (model, not arm)'
