@@ -43,12 +43,17 @@ void ApplyOverride(Json& problem, const std::string& assignment) {
 
 Problem LoadProblem(const std::filesystem::path& path, const std::vector<std::string>& overrides,
                     const LoadOptions& options) {
+  Json json = ReadJsonFile(path);
+  for (const auto& o : overrides) ApplyOverride(json, o);
+  return LoadProblemJson(std::move(json), path, options);
+}
+
+Problem LoadProblemJson(Json json, const std::filesystem::path& path, const LoadOptions& options) {
   const std::vector<std::string>& only = options.only;
   Problem p;
   p.source = path.string();
   p.base_dir = path.parent_path();
-  p.json = ReadJsonFile(path);
-  for (const auto& o : overrides) ApplyOverride(p.json, o);
+  p.json = std::move(json);
 
   ConfigNode top(p.json, p.source, "");
   p.name = top.String("name", path.stem().string());

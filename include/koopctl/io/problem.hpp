@@ -59,4 +59,9 @@ struct LoadOptions {
 Problem LoadProblem(const std::filesystem::path& path, const std::vector<std::string>& overrides,
                     const LoadOptions& options = {});
 
+/// As LoadProblem, on a problem already read and overridden (`koopctl tune` builds one per
+/// evaluation without re-reading the file). `path` names it in messages and anchors its relative
+/// paths, as if the JSON had been read from there.
+Problem LoadProblemJson(Json json, const std::filesystem::path& path, const LoadOptions& options = {});
+
 }  // namespace koopctl::io
