@@ -1,0 +1,73 @@
+#include "koopctl/tune/cost.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "koopctl/core/error.hpp"
+
+namespace koopctl::tune {
+namespace {
+
+Vec2 JointMetric(const Json& metrics, const std::string& key) {
+  KOOPCTL_DEMAND(metrics.contains(key) && metrics[key].is_array() && metrics[key].size() == 2);
+  return {metrics[key][0].get<double>(), metrics[key][1].get<double>()};
+}
+
+}  // namespace
+
+CostOptions CostOptions::FromConfig(ConfigNode& node) {
+  CostOptions o;
+  o.tracking = node.String("tracking", o.tracking, {"ise", "iae", "itae"});
+  o.w_tracking = node.Number("w_tracking", o.w_tracking, Range::NonNegative());
+  o.w_effort = node.Number("w_effort", o.w_effort, Range::NonNegative());
+  o.w_variation = node.Number("w_variation", o.w_variation, Range::NonNegative());
+  o.divergence_penalty = node.Number("divergence_penalty", o.divergence_penalty, Range::Positive());
+  node.Finish();
+  return o;
+}
+
+Json CostOptions::ToJson() const {
+  return {{"tracking", tracking},       {"w_tracking", w_tracking},   {"w_effort", w_effort},
+          {"w_variation", w_variation}, {"divergence_penalty", divergence_penalty}};
+}
+
+Json CostTerms::ToJson() const {
+  const auto pair = [](const Vec2& v) { return Json::array({v[0], v[1]}); };
+  return {{"status", status},
+          {"t_end", t_end},
+          {"tracking", pair(tracking)},
+          {"effort", pair(effort)},
+          {"variation", pair(variation)},
+          {"tracking_cost", tracking_cost},
+          {"effort_cost", effort_cost},
+          {"variation_cost", variation_cost},
+          {"divergence_cost", divergence_cost},
+          {"cost", cost}};
+}
+
+CostTerms EvaluateRunCost(const CostOptions& options, const Json& run, double t_final) {
+  CostTerms c;
+  c.status = run.at("status").get<std::string>();
+  c.t_end = run.at("t_end").get<double>();
+  c.t_final = t_final;
+  const Json& metrics = run.at("metrics");
+  c.tracking = JointMetric(metrics, options.tracking);
+  c.effort = JointMetric(metrics, "effort");
+  c.variation = JointMetric(metrics, "torque_variation");
+  c.tracking_cost = options.w_tracking * c.tracking.sum();
+  c.effort_cost = options.w_effort * c.effort.sum();
+  // 0 · Σ|Δτ| stays 0 even when a near-divergent run made Σ|Δτ| huge but finite.
+  c.variation_cost = options.w_variation == 0 ? 0 : options.w_variation * c.variation.sum();
+  const double sum = c.tracking_cost + c.effort_cost + c.variation_cost;
+  if (c.status == "ok" && std::isfinite(sum)) {
+    c.cost = sum;
+    return c;
+  }
+  // The survival term: surviving longer lowers the cost, so the penalty has a slope.
+  const double survived = std::isfinite(c.t_end) ? std::clamp(c.t_end / t_final, 0.0, 1.0) : 0.0;
+  c.divergence_cost = options.divergence_penalty * (2.0 - survived);
+  c.cost = c.divergence_cost;
+  return c;
+}
+
+}  // namespace koopctl::tune
