@@ -1,4 +1,5 @@
 target_sources(koopctl PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/collect.cpp
   ${CMAKE_CURRENT_LIST_DIR}/identify.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/simulate.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/simulate.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/tune.cpp)

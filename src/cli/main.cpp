@@ -9,6 +9,7 @@
 #include "koopctl/app/collect.hpp"
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/identify.hpp"
+#include "koopctl/app/tune.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/version.hpp"
 
@@ -61,6 +62,17 @@ int main(int argc, char** argv) {
   val->add_option("--horizon", validate.horizon, "Prediction horizon N in samples")->check(CLI::PositiveNumber);
   val->add_option("--out", validate.out, "Output report (JSON)")->required();
 
+  koopctl::app::TuneArgs tune;
+  long tune_budget = 0;
+  std::uint64_t tune_seed = 0;
+  auto* tun = app.add_subcommand("tune", "Tune a controller's gains with NLopt; write tune.json and the tuned problem");
+  tun->add_option("problem", tune.problem, "Problem file (JSON) with a tuning block")->required();
+  tun->add_option("--controller", tune.controller, "The controller to tune")->required();
+  auto* tune_budget_opt = tun->add_option("--budget", tune_budget, "Maximum objective evaluations")->check(CLI::PositiveNumber);
+  auto* tune_seed_opt = tun->add_option("--seed", tune_seed, "Seed of the stochastic algorithms (nlopt::srand)");
+  tun->add_option("--set", tune.overrides, "Override a problem key: path=value (value as JSON)");
+  tun->add_option("--out", tune.out, "Output folder")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -78,6 +90,12 @@ int main(int argc, char** argv) {
       koopctl::app::Identify(identify);
     } else if (*val) {
       koopctl::app::Validate(validate);
+    } else if (*tun) {
+      if (*tune_budget_opt) tune.budget = tune_budget;
+      if (*tune_seed_opt) tune.seed = tune_seed;
+      const auto result = koopctl::app::Tune(tune);
+      std::cout << "koopctl tune: " << result["status"].get<std::string>() << " after " << result["evaluations"]
+                << " evaluations, cost " << result["initial"]["cost"] << " -> " << result["best"]["cost"] << "\n";
     }
   } catch (const koopctl::InputError& e) {
     std::cerr << e.what() << "\n";
