@@ -136,14 +136,14 @@ TuningProblem TuningProblem::Load(const TuneArgs& args) {
         std::vector<std::string> keys;
         for (const auto& item : Find(t.base_, block)->items()) keys.push_back(item.key());
         const std::string near = NearestWord(p.key, keys);
-        KOOPCTL_THROW(source << ": " << where << ": " << block << " has no key \"" << p.key << "\""
+        KOOPCTL_THROW(where << ": " << block << " has no key \"" << p.key << "\""
                              << (near.empty() ? "" : " (did you mean \"" + near + "\"?)")
                              << "; give \"initial\" to set a key the block leaves at its default");
       }
       const bool pair = current->is_array() && current->size() == 2 && (*current)[0].is_number() &&
                         (*current)[1].is_number();
       KOOPCTL_THROW_UNLESS(current->is_number() || pair,
-                           source << ": " << where << ": " << block << "." << p.key
+                           where << ": " << block << "." << p.key
                                   << " is not a number or a per-joint pair: " << current->dump());
       if (current->is_number()) {
         value = current->get<double>();
@@ -151,7 +151,7 @@ TuningProblem TuningProblem::Load(const TuneArgs& args) {
         value = (*current)[*p.joint].get<double>();
       } else {
         KOOPCTL_THROW_UNLESS((*current)[0] == (*current)[1],
-                             source << ": " << where << ": " << block << "." << p.key << " = " << current->dump()
+                             where << ": " << block << "." << p.key << " = " << current->dump()
                                     << " differs per joint; give \"joint\" or \"initial\"");
         value = (*current)[0].get<double>();
       }
@@ -169,7 +169,7 @@ TuningProblem TuningProblem::Load(const TuneArgs& args) {
       try {
         Build(t.WithValues(values), t.path_, t.controller_);
       } catch (const InputError& e) {
-        KOOPCTL_THROW(source << ": " << t.options_.location << ".parameters[" << i << "]: " << p.Label() << " = "
+        KOOPCTL_THROW(t.options_.location << ".parameters[" << i << "]: " << p.Label() << " = "
                              << bound << " is rejected: " << Bare(e));
       }
     }
