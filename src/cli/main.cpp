@@ -11,6 +11,7 @@
 #include "koopctl/app/identify.hpp"
 #include "koopctl/app/reproduce.hpp"
 #include "koopctl/app/plot.hpp"
+#include "koopctl/app/tune.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/version.hpp"
 
@@ -71,6 +72,16 @@ int main(int argc, char** argv) {
   auto* plt = app.add_subcommand("plot", "Draw the paper's figures (gnuplot) from a simulate report");
   plt->add_option("report", plot.report, "Report file (report.json)")->required();
   plt->add_option("--out", plot.out, "Output folder: <figure>.png, <figure>.gp, figures.md")->required();
+  koopctl::app::TuneArgs tune;
+  long tune_budget = 0;
+  std::uint64_t tune_seed = 0;
+  auto* tun = app.add_subcommand("tune", "Tune a controller's gains with NLopt; write tune.json and the tuned problem");
+  tun->add_option("problem", tune.problem, "Problem file (JSON) with a tuning block")->required();
+  tun->add_option("--controller", tune.controller, "The controller to tune")->required();
+  auto* tune_budget_opt = tun->add_option("--budget", tune_budget, "Maximum objective evaluations")->check(CLI::PositiveNumber);
+  auto* tune_seed_opt = tun->add_option("--seed", tune_seed, "Seed of the stochastic algorithms (nlopt::srand)");
+  tun->add_option("--set", tune.overrides, "Override a problem key: path=value (value as JSON)");
+  tun->add_option("--out", tune.out, "Output folder")->required();
 
   try {
     app.parse(argc, argv);
@@ -93,6 +104,12 @@ int main(int argc, char** argv) {
       koopctl::app::Reproduce(reproduce);
     } else if (*plt) {
       koopctl::app::Plot(plot);
+    } else if (*tun) {
+      if (*tune_budget_opt) tune.budget = tune_budget;
+      if (*tune_seed_opt) tune.seed = tune_seed;
+      const auto result = koopctl::app::Tune(tune);
+      std::cout << "koopctl tune: " << result["status"].get<std::string>() << " after " << result["evaluations"]
+                << " evaluations, cost " << result["initial"]["cost"] << " -> " << result["best"]["cost"] << "\n";
     }
   } catch (const koopctl::InputError& e) {
     std::cerr << e.what() << "\n";
