@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   auto* tun = app.add_subcommand("tune", "Tune a controller's gains with NLopt; write tune.json and the tuned problem");
   tun->add_option("problem", tune.problem, "Problem file (JSON) with a tuning block")->required();
   tun->add_option("--controller", tune.controller, "The controller to tune")->required();
-  auto* tune_budget_opt = tun->add_option("--budget", tune_budget, "Maximum objective evaluations")->check(CLI::PositiveNumber);
+  auto* tune_budget_opt = tun->add_option("--budget", tune_budget, "Maximum objective evaluations")->check(CLI::Range(1L, 100000000L));
   auto* tune_seed_opt = tun->add_option("--seed", tune_seed, "Seed of the stochastic algorithms (nlopt::srand)");
   tun->add_option("--set", tune.overrides, "Override a problem key: path=value (value as JSON)");
   tun->add_option("--out", tune.out, "Output folder")->required();
