@@ -16,30 +16,14 @@ using testing::RunCli;
 using testing::ScratchDir;
 using testing::SourcePath;
 
-// A collect problem over the paper's workspace (the arm of problems/paper_2dof.json).
-const char* kCollectProblem = R"({
-  "name": "arm_collect",
-  "plant": {"type": "two_link_arm"},
-  "initial_state": {"q": [0, 0]},
-  "reference": {"type": "constant", "value": [0, 0]},
-  "simulation": {"t_final": 1, "control_period": 1e-3},
-  "controllers": {"free": {"type": "none"}},
-  "collect": {
-    "episodes": 30, "samples": 800, "sample_time": 0.002, "seed": 1,
-    "initial_state": {"q_min": [-0.5, -0.5], "q_max": [2.5, 1.5], "dq_min": [-1, -1], "dq_max": [1, 1]},
-    "set_point": {"q_min": [-0.5, -0.5], "q_max": [2.5, 1.5]},
-    "stabilizer": {"kp": [60, 30], "kd": [15, 8], "gravity_compensation": true},
-    "excitation": {"type": "multisine", "amplitude": [15, 6], "bandwidth": 30, "components": 24}
-  }
-})";
-
 void WriteFile(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
 
 TEST(CliKoopmanTest, RecommendedConfigBeatsPlainDmdOnHeldOutEpisodes) {
   const auto dir = ScratchDir("koopman_flow");
-  WriteFile(dir / "collect.json", kCollectProblem);
   WriteFile(dir / "dmd.json", R"({"method": "dmd", "state": ["q1","q2","dq1","dq2"], "input": ["tau1","tau2"]})");
-  const std::string collect = "collect " + (dir / "collect.json").string();
+  // The shipped collect problem, shortened: 30 episodes of 800 samples.
+  const std::string collect = "collect " + SourcePath("problems/arm_collect.json") +
+                              " --set collect.episodes=30 --set collect.samples=800";
   ASSERT_EQ(RunCli(collect + " --out " + (dir / "train.csv").string()).status, 0);
   // Held-out episodes: another seed.
   const auto r = RunCli(collect + " --set collect.seed=2 --set collect.episodes=10 --out " + (dir / "test.csv").string());
