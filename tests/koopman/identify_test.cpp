@@ -102,6 +102,9 @@ TEST(Identify, HuberResistsOutliersAndSquaredCeresMatchesClosedForm) {
   const MatrixX squared = fit({{"solver", "ceres"}, {"loss", {{"type", "squared"}}}});
   EXPECT_LT((huber - truth).norm(), 0.1 * (ridge - truth).norm());
   EXPECT_LT((huber - truth).norm(), 1e-2);  // noise 1e-3 over 950 clean pairs
+  // Cauchy is not convex; from the zero start on this mild problem it still lands near the truth.
+  const MatrixX cauchy = fit({{"solver", "ceres"}, {"loss", {{"type", "cauchy"}, {"scale", 0.01}}}});
+  EXPECT_LT((cauchy - truth).norm(), 0.1 * (ridge - truth).norm());
   // 1e-8: both solve the same linear least-squares problem; Ceres stops at relative cost change 1e-12.
   EXPECT_LT(RelativeError(squared, ridge), 1e-8);
 }
