@@ -33,7 +33,9 @@ std::string WriteDoubleIntegratorModel() {
   const koopman::KoopmanModel model("edmdc", dt, {"q1", "q2", "dq1", "dq2"}, {"tau1", "tau2"},
                                     nlohmann::json::array({{{"type", "identity"}}}), A, B,
                                     MatrixX::Identity(4, 4));
-  const std::string path = ::testing::TempDir() + "/koopctl_double_integrator.json";
+  // One file per test: ctest runs the test cases in parallel processes.
+  const std::string path = ::testing::TempDir() + "/koopctl_double_integrator_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".json";
   std::ofstream(path) << model.ToJson().dump();
   return path;
 }

@@ -49,7 +49,9 @@ TEST(ConfigTest, GettersCheckTypesAndRanges) {
 class CsvTest : public ::testing::Test {
  protected:
   std::string Write(const std::string& content) {
-    const std::string path = ::testing::TempDir() + "/koopctl_csv_test.csv";
+    // One file per test: ctest runs the test cases in parallel processes.
+    const std::string path = ::testing::TempDir() + "/koopctl_csv_" +
+                             ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".csv";
     std::ofstream(path) << content;
     return path;
   }
