@@ -58,7 +58,8 @@ Vec2 Kfosmc::Compute(const ControlInput& in) {
 
   const Vec4 measured(in.q[0], in.q[1], in.dq[0], in.dq[1]);
   const int n = model_->state_dim();
-  VectorX x(model_->augmented_dim());
+  VectorX& x = x_;  // scratch reused across samples: no allocation per step
+  x.resize(model_->augmented_dim());
   const auto place = [&](const Vec4& m, int lag) {
     for (int i = 0; i < 4; ++i) x[lag * n + state_index_[i]] = m[i];
   };
@@ -73,9 +74,9 @@ Vec2 Kfosmc::Compute(const ControlInput& in) {
       place(history_[history_.size() - 1 - back], lag);
     }
   }
-  VectorX f0;
-  MatrixX G;
-  model_->AffineStep(x, &f0, &G);
+  model_->AffineStep(x, &f0_, &G_);
+  const VectorX& f0 = f0_;
+  const MatrixX& G = G_;
   const double dt = model_->dt();
   Vec2 f_hat;
   Mat2 G_hat;

@@ -53,6 +53,8 @@ class Kfosmc final : public Controller {
   long stride_ = 1;     // control samples per model sample (delay models)
   FractionalSurface<2> surface_;
   std::vector<Vec4> history_;  // working state: measured states, newest last (delay models)
+  VectorX x_, f0_;             // scratch of Compute(), sized once
+  MatrixX G_;
 };
 
 class ModelSpaceKfosmc final : public Controller {
