@@ -179,7 +179,7 @@ struct Rendered {
 };
 
 Rendered Draw(const Figure& f, const std::vector<const Run*>& runs, const std::vector<Run>& all,
-              const std::string& terminal, const std::string& source) {
+              const std::string& terminal, const std::string& source, const std::string& prefix) {
   const auto color = [&](const Run* run) { return kColors[(run - all.data()) % std::size(kColors)]; };
   double t0 = runs.front()->Col("t").front(), t1 = runs.front()->Col("t").back();
   const Run* longest = runs.front();  // its reference covers the whole time axis
@@ -190,11 +190,11 @@ Rendered Draw(const Figure& f, const std::vector<const Run*>& runs, const std::v
   const auto range = FittedRange(f, runs);
   std::ostringstream s;
   s << "# koopctl plot: " << f.title << " (" << f.paper << ")\n"
-    << "# From " << source << "; re-run from this folder: gnuplot " << f.name << ".gp\n"
+    << "# From " << source << "; re-run from this folder: gnuplot " << prefix << f.name << ".gp\n"
     << "set encoding utf8\n"
     // noenhanced: run names such as kfosmc_model_space must not turn "_" into subscripts.
     << "set terminal " << terminal << " size 900,500 noenhanced font 'Sans,10'\n"
-    << "set output " << GnuplotQuote(f.name + ".png") << "\n"
+    << "set output " << GnuplotQuote(prefix + f.name + ".png") << "\n"
     << "set datafile separator comma\n"
     << "set datafile columnheaders\n"  // columns by name, whatever their order in the CSV
     << "set title " << GnuplotQuote(f.title) << "\n"
@@ -289,49 +289,80 @@ class ScratchFolder {
   bool keep_parents_ = false;
 };
 
-}  // namespace
-
-Json Plot(const PlotArgs& args) {
-  const Json report = ReadJsonFile(args.report);
-  fs::path out = fs::absolute(args.out);
+// The folder as the figures' scripts see it: absolute, canonical, and below the root.
+fs::path OutputFolder(const fs::path& requested) {
+  fs::path out = fs::absolute(requested);
   if (out.filename().empty()) out = out.parent_path();  // "figs/"
   out = fs::weakly_canonical(out);
   KOOPCTL_THROW_UNLESS(out.has_parent_path() && out != out.root_path(),
-                       args.out.string() << ": --out must name a folder below the root");
+                       requested.string() << ": --out must name a folder below the root");
   KOOPCTL_THROW_UNLESS(!fs::exists(out) || fs::is_directory(out),
-                       args.out.string() << ": --out exists and is not a folder");
+                       requested.string() << ": --out exists and is not a folder");
+  return out;
+}
+
+// Renders every figure in a scratch folder, stages script and PNG in `outputs`; the index lines.
+Json Render(const fs::path& out, const std::vector<GnuplotFigure>& figures, ScratchFolder& scratch,
+            io::OutputSet& outputs, std::ostringstream& md) {
+  // loadpath: a CSV inside DIR itself (plot --out the report's folder) is then found from the
+  // scratch folder too; gnuplot looks there only for files missing from the working folder.
+  const std::vector<std::string> pre{"set loadpath " + GnuplotQuote(out.string())};
+  Json summary = {{"figures", Json::array()}};
+  for (const GnuplotFigure& f : figures) {
+    const std::string gp = f.name + ".gp", png = f.name + ".png";
+    std::ofstream(scratch.path() / gp, std::ios::binary) << f.script;
+    report::RenderScript(scratch.path(), gp, pre);
+    outputs.Add(out / gp, f.script);
+    outputs.Add(out / png, ReadBytes(scratch.path() / png));
+    md << "- [" << png << "](" << png << ") ([script](" << gp << ")): " << f.caption << "\n";
+    summary["figures"].push_back({{"name", f.name}, {"png", png}, {"script", gp}, {"caption", f.caption}});
+  }
+  return summary;
+}
+
+}  // namespace
+
+std::string FigureTerminal() {
+  return "set terminal " + report::PngTerminal() + " size 900,500 noenhanced font 'Sans,10'";
+}
+
+Json RenderFigures(const fs::path& requested, const std::vector<GnuplotFigure>& figures) {
+  const fs::path out = OutputFolder(requested);
+  ScratchFolder scratch(out);
+  io::OutputSet outputs;
+  std::ostringstream md;
+  Json summary = Render(out, figures, scratch, outputs, md);
+  outputs.Commit();
+  scratch.KeepParents();
+  return summary;
+}
+
+Json Plot(const PlotArgs& args) {
+  const Json report = ReadJsonFile(args.report);
+  const fs::path out = OutputFolder(args.out);
   const std::vector<Run> runs = LoadRuns(args.report, report, out);
   const std::string source = ScriptPath(args.report, out);
 
   const std::string terminal = report::PngTerminal();
-  std::vector<std::pair<Figure, Rendered>> figures;
+  std::vector<GnuplotFigure> figures;
   for (const Figure& f : Figures()) {
+    if (!args.only.empty() && std::find(args.only.begin(), args.only.end(), f.name) == args.only.end()) continue;
     std::vector<const Run*> shown;
     for (const Run& run : runs) {
       if (!f.optional || run.table.HasColumn(f.column)) shown.push_back(&run);
     }
-    if (!shown.empty()) figures.emplace_back(f, Draw(f, shown, runs, terminal, source));
+    if (shown.empty()) continue;
+    Rendered r = Draw(f, shown, runs, terminal, source, args.prefix);
+    figures.push_back({args.prefix + f.name, std::move(r.script), std::move(r.caption)});
   }
 
   ScratchFolder scratch(out);
-  // loadpath: a CSV inside DIR itself (plot --out the report's folder) is then found from the
-  // scratch folder too; gnuplot looks there only for files missing from the working folder.
-  const std::vector<std::string> pre{"set loadpath " + GnuplotQuote(out.string())};
   io::OutputSet outputs;
   std::ostringstream md;
   md << "# Figures\n\nFrom `" << source << "` by `koopctl plot`. Each figure has its gnuplot script "
      << "beside it; re-run one from this folder with `gnuplot NAME.gp`.\n\n";
-  Json summary = {{"figures", Json::array()}};
-  for (const auto& [f, rendered] : figures) {
-    const std::string gp = f.name + ".gp", png = f.name + ".png";
-    std::ofstream(scratch.path() / gp, std::ios::binary) << rendered.script;
-    report::RenderScript(scratch.path(), gp, pre);
-    outputs.Add(out / gp, rendered.script);
-    outputs.Add(out / png, ReadBytes(scratch.path() / png));
-    md << "- [" << png << "](" << png << ") ([script](" << gp << ")): " << rendered.caption << "\n";
-    summary["figures"].push_back({{"name", f.name}, {"png", png}, {"script", gp}, {"caption", rendered.caption}});
-  }
-  outputs.Add(out / "figures.md", md.str());
+  Json summary = Render(out, figures, scratch, outputs, md);
+  if (args.index) outputs.Add(out / "figures.md", md.str());
   outputs.Commit();
   scratch.KeepParents();
   return summary;

@@ -1,189 +1,194 @@
 #include "koopctl/app/reproduce.hpp"
 
-#include <cmath>
-#include <iomanip>
+#include <algorithm>
+#include <cstdio>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
+#include "koopctl/app/claims.hpp"
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/plot.hpp"
-#include "koopctl/control/controllers/zero_torque.hpp"
-#include "koopctl/core/csv.hpp"
+#include "koopctl/app/reproduce_figures.hpp"
+#include "koopctl/app/reproduce_steps.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/io/output.hpp"
-#include "koopctl/model/two_link_arm.hpp"
-#include "koopctl/sim/simulation.hpp"
+#include "koopctl/koopman/config.hpp"
 #include "koopctl/version.hpp"
 
 namespace koopctl::app {
 namespace {
 
-// One controller of the paper's problem under overrides; its report entry.
-Json RunVariant(const std::filesystem::path& problem, const std::string& controller,
-                const std::vector<std::string>& overrides) {
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kPaperControllers{"pid", "fosmc", "kfosmc", "kfosmc_model_space"};
+const std::vector<std::string> kLaws{"corrected", "shortcut", "paper"};
+
+// The reproduction's inputs, every one of them read and validated before anything is run.
+struct Inputs {
+  fs::path problem, out, mismatch, collect, identify;
+  std::string pid_other_output;  // the reading of eq. (6) the problem's PID does not use
+};
+
+fs::path Beside(const fs::path& problem, const fs::path& given, const char* name) {
+  return given.empty() ? problem.parent_path() / name : given;
+}
+
+void RequireControllers(const fs::path& file, const std::vector<std::string>& names) {
+  const Json json = ReadJsonFile(file);
+  std::string all;
+  for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+  for (const auto& name : names) {
+    KOOPCTL_THROW_UNLESS(json.contains("controllers") && json["controllers"].is_object() &&
+                             json["controllers"].contains(name),
+                         file.string() << ": controllers." << name << ": missing; reproduce needs " << all);
+  }
+}
+
+// Step 1: reads and validates every input file (InputError, exit 2; nothing is written).
+Inputs CheckInputs(const ReproduceArgs& args) {
+  Inputs in{args.problem, args.out, Beside(args.problem, args.mismatch, "payload_mismatch.json"),
+            Beside(args.problem, args.collect, "arm_collect.json"),
+            Beside(args.problem, args.identify, "arm_identify.json"), "acceleration"};
+  KOOPCTL_THROW_UNLESS(!fs::exists(in.out) || fs::is_directory(in.out),
+                       in.out.string() << ": --out exists and is not a folder");
+  RequireControllers(in.problem, kPaperControllers);
   io::LoadOptions load;
-  load.only = {controller};
-  io::Problem p = io::LoadProblem(problem, overrides, load);
-  return RunController(p, p.controllers.front()).summary;
+  load.only = {"pid", "fosmc", "kfosmc_model_space"};  // kfosmc's inline recipe is checked as it runs, below
+  const io::Problem paper = io::LoadProblem(in.problem, {}, load);
+  if (paper.json["controllers"]["pid"].value("output", "torque") == "acceleration") in.pid_other_output = "torque";
+  RequireControllers(in.mismatch, {"fosmc", "kfosmc"});
+  load.only = {"fosmc"};
+  io::LoadProblem(in.mismatch, {}, load);
+  io::LoadOptions data_only;
+  data_only.build_controllers = false;
+  const io::Problem collect = io::LoadProblem(in.collect, {}, data_only);
+  KOOPCTL_THROW_UNLESS(collect.json.contains("collect"), in.collect.string() << ": collect: missing; the "
+                                                                                "identification study needs a collect block");
+  koopman::IdentifyConfig::FromJson(ReadJsonFile(in.identify), in.identify.string());
+  return in;
 }
 
-// Largest |E(t) - E(0)| of the free arm over 10 s from q = (0.3, 0.2), q̇ = (0.1, -0.2)
-// (PAPER_NOTES item 1), Dormand–Prince at rtol = atol = 1e-12.
-double EnergyDrift(model::CoriolisForm form) {
-  model::TwoLinkArmParams params;
-  params.coriolis = form;
-  const model::TwoLinkArm arm(params);
-  control::ZeroTorque free;
-  sim::SimOptions o;
-  o.t_final = 10;
-  o.control_period = 0.01;
-  o.integrator = sim::Integrator::kDormandPrince;
-  o.rtol = o.atol = 1e-12;
-  const sim::InitialState x0{Vec2(0.3, 0.2), Vec2(0.1, -0.2)};
-  const double e0 = arm.Energy(x0.q, x0.dq);
-  double drift = 0;
-  sim::Simulate(arm, free, sim::ConstantReference(Vec2::Zero()), sim::NoDisturbance(), x0, o,
-                {[&](const sim::Sample& s) { drift = std::max(drift, std::abs(arm.Energy(s.q, s.dq) - e0)); }});
-  return drift;
-}
-
-std::string Fixed(double v, int digits = 3) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
-
-std::string Scientific(double v) {
-  std::ostringstream s;
-  s << std::scientific << std::setprecision(1) << v;
-  return s.str();
-}
-
-std::string Pair(const Json& v, int digits = 3) {
-  return Fixed(v[0].get<double>(), digits) + ", " + Fixed(v[1].get<double>(), digits);
-}
-
-const Json* FindRun(const Json& runs, const std::string& name) {
+const Json& FindRun(const Json& runs, const std::string& name) {
   for (const auto& r : runs) {
-    if (r["name"] == name) return &r;
+    if (r["name"] == name) return r;
   }
-  return nullptr;
+  throw LogicError("reproduce: no run named " + name);
 }
 
-// The metrics table: one row per run.
-std::string MetricsTable(const std::vector<std::pair<std::string, const Json*>>& rows) {
-  std::ostringstream t;
-  t << "| run | acts on | status | e(4 s) joint 1, 2 [rad] | IAE 1 + 2 | RMSE joint 1, 2 [rad] | "
-       "peak |τ| 1, 2 | ∫τ² dt 1, 2 | Σ|Δτ| 1, 2 |\n";
-  t << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& [label, run] : rows) {
-    const Json& m = (*run)["metrics"];
-    const bool ok = (*run)["status"] == "ok";
-    t << "| " << label << " | " << (*run).value("acts_on", "arm") << " | "
-      << (ok ? "ok" : "diverged at " + Fixed((*run)["t_end"].get<double>(), 4) + " s") << " | "
-      << (m["error_at"].contains("4") ? Pair(m["error_at"]["4"]) : "-") << " | "
-      << Fixed(m["iae"][0].get<double>() + m["iae"][1].get<double>(), 2) << " | " << Pair(m["rmse"])
-      << " | " << Pair(m["max_abs_torque"], 1) << " | " << Pair(m["effort"], 0) << " | "
-      << Pair(m["torque_variation"], 0) << " |\n";
+// Step 3: the three sliding laws side by side on the paper's problem (laws/report.json, laws/*.csv).
+Json CompareLaws(const Inputs& in, io::OutputSet& out) {
+  Json report = {{"command", "reproduce"}, {"runs", Json::array()}};
+  for (const auto& law : kLaws) {
+    RunOutcome run = RunVariant(in.problem, "fosmc", {"controllers.fosmc.variant=" + law});
+    const std::string name = "fosmc_" + law + "_law";
+    run.summary["name"] = name;
+    run.summary["trajectory"] = name + ".csv";
+    out.Add(in.out / "laws" / (name + ".csv"), std::move(run.trajectory));
+    report["runs"].push_back(std::move(run.summary));
   }
-  return t.str();
+  out.AddJson(in.out / "laws" / "report.json", report);
+  return report;
+}
+
+// Step 4: where the paper is silent or the sampled law has a price.
+Json RunVariants(const Inputs& in) {
+  const std::string form = "controllers.fosmc.fractional.form=";
+  Json v = Json::object();
+  v["pid_" + in.pid_other_output + "_output"] =
+      RunVariant(in.problem, "pid", {"controllers.pid.output=" + in.pid_other_output}).summary;
+  v["fosmc_rl_everywhere"] = RunVariant(in.problem, "fosmc", {form + "rl"}).summary;
+  v["fosmc_caputo_everywhere"] = RunVariant(in.problem, "fosmc", {form + "caputo"}).summary;
+  v["fosmc_torque_limit_50"] = RunVariant(in.problem, "fosmc", {"plant.torque_limit=50"}).summary;
+  v["fosmc_1ms"] = RunVariant(in.problem, "fosmc", {"simulation.control_period=1e-3"}).summary;
+  return v;
+}
+
+double MaxSurface(const Json& run) {
+  const Json& m = run["metrics"];
+  if (run["status"] != "ok" || !m.contains("max_abs_surface")) return std::numeric_limits<double>::infinity();
+  return std::max(m["max_abs_surface"][0].get<double>(), m["max_abs_surface"][1].get<double>());
+}
+
+// Step 9: the claims, from the numbers.
+std::vector<Claim> ComputeClaims(const Inputs& in, const Reproduction& s) {
+  const Json& runs = s.report["runs"];
+  const auto numbers = [&](const std::string& name) { return RunNumbers::From(FindRun(runs, name)); };
+  const RunNumbers pid = numbers("pid"), fosmc = numbers("fosmc"), kfosmc = numbers("kfosmc"),
+                   model = numbers("kfosmc_model_space");
+  const Json& laws = s.laws["runs"];
+  return {PidError4s(pid, RunNumbers::From(s.variants["pid_" + in.pid_other_output + "_output"])),
+          KfosmcZeroError(kfosmc, model),
+          FosmcOscillation(pid, fosmc, kfosmc, model),
+          KfosmcEffort(pid, fosmc, kfosmc, model),
+          CoriolisEnergy(s.energy.drift_paper, s.energy.drift_lagrange),
+          FosmcSampling(s.boundary.stable_period, s.boundary.diverged_period),
+          FosmcSliding(MaxSurface(FindRun(runs, "fosmc")), MaxSurface(FindRun(laws, "fosmc_shortcut_law")),
+                       MaxSurface(FindRun(laws, "fosmc_paper_law")))};
+}
+
+// Step 10: the figures, from the files committed in step 9 (figures/, with one figures.md).
+Json DrawFigures(const Inputs& in) {
+  const fs::path dir = in.out / "figures";
+  std::vector<std::string> paper;
+  for (const char* kind : {"tracking_q", "error_q", "velocity_dq", "torque_tau"}) {
+    for (const char* j : {"1", "2"}) paper.push_back(std::string(kind) + j);
+  }
+  Json all = Json::array();
+  const auto add = [&](const Json& summary) {
+    for (const auto& f : summary["figures"]) all.push_back(f);
+  };
+  add(Plot({in.out / "report.json", dir, paper, "", false}));
+  add(Plot({in.out / "laws" / "report.json", dir, {"surface_s1", "surface_s2"}, "", false}));
+  add(Plot({in.out / "mismatch" / "report.json", dir, {"tracking_q1", "tracking_q2", "error_q1", "error_q2"},
+            "mismatch_", false}));
+  add(RenderFigures(dir, {EnergyFigure("../energy.csv"),
+                          EigenvalueFigure("../identification/eigenvalues_dmd.csv",
+                                           "../identification/eigenvalues_edmdc.csv"),
+                          PredictionFigure("../identification/prediction.csv")}));
+  return all;
+}
+
+std::string FiguresIndex(const Json& figures) {
+  std::ostringstream md;
+  md << "# Figures\n\nWritten by `koopctl reproduce`. Each figure has its gnuplot script beside it; re-run one "
+        "from this folder with `gnuplot NAME.gp`.\n\n";
+  for (const auto& f : figures) {
+    md << "- [" << f["png"].get<std::string>() << "](" << f["png"].get<std::string>() << ") ([script]("
+       << f["script"].get<std::string>() << ")): " << f["caption"].get<std::string>() << "\n";
+  }
+  return md.str();
 }
 
 }  // namespace
 
 Json Reproduce(const ReproduceArgs& args) {
-  SimulateArgs sim_args;
-  sim_args.problem = args.problem;
-  sim_args.out = args.out;
-  const Json report = Simulate(sim_args);
-  const Json& runs = report["runs"];
-  for (const char* name : {"pid", "fosmc", "kfosmc", "kfosmc_model_space"}) {
-    KOOPCTL_THROW_UNLESS(FindRun(runs, name), args.problem.string() << ": controllers." << name
-                                                                    << ": missing; reproduce needs the paper's controllers");
-  }
-  const std::string form = "controllers.fosmc.fractional.form=";
-  Json variants = Json::object();
-  variants["pid_acceleration_output"] = RunVariant(args.problem, "pid", {"controllers.pid.output=acceleration"});
-  variants["fosmc_printed_law"] = RunVariant(args.problem, "fosmc", {"controllers.fosmc.variant=paper"});
-  variants["fosmc_rl_everywhere"] = RunVariant(args.problem, "fosmc", {form + "rl"});
-  variants["fosmc_caputo_everywhere"] = RunVariant(args.problem, "fosmc", {form + "caputo"});
-  variants["fosmc_1ms"] = RunVariant(args.problem, "fosmc", {"simulation.control_period=1e-3"});
-  const double drift_lagrange = EnergyDrift(model::CoriolisForm::kLagrange);
-  const double drift_paper = EnergyDrift(model::CoriolisForm::kPaper);
+  const Inputs in = CheckInputs(args);  // 1. nothing is written before every input has been read
+  io::OutputSet data;
+  Reproduction r;
+  r.problem = in.problem;
+  r.pid_other_output = in.pid_other_output;
+  r.report = SimulateInto({in.problem, kPaperControllers, {}, in.out}, data);  // 2. the paper's runs
+  r.laws = CompareLaws(in, data);                                              // 3.
+  r.variants = RunVariants(in);                                                // 4.
+  r.boundary = BisectStability(in.problem, "fosmc");                           // 5.
+  r.energy = StudyEnergy();                                                    // 6.
+  data.Add(in.out / "energy.csv", r.energy.csv);
+  r.identification = StudyIdentification(in.collect, in.identify, in.out / "identification", data);  // 7.
+  r.mismatch = SimulateInto({in.mismatch, {}, {}, in.out / "mismatch"}, data);                        // 8.
+  // A tuning section (issue 7) belongs here: it measures, stages its files, and adds its claims.
+  r.claims = ComputeClaims(in, r);  // 9.
+  data.Commit();
+  r.figures = DrawFigures(in);  // 10.
 
-  const Json& pid = *FindRun(runs, "pid");
-  const Json& fosmc = *FindRun(runs, "fosmc");
-  const Json& kfosmc = *FindRun(runs, "kfosmc");
-  const Json& model_space = *FindRun(runs, "kfosmc_model_space");
-  const auto e4 = [](const Json& run, int j) { return run["metrics"]["error_at"]["4"][j].get<double>(); };
-  const auto effort = [](const Json& run) {
-    return run["metrics"]["effort"][0].get<double>() + run["metrics"]["effort"][1].get<double>();
-  };
-
-  Json claims = Json::array();
-  const auto claim = [&](std::string text, std::string measured, std::string verdict) {
-    claims.push_back({{"claim", std::move(text)}, {"measured", std::move(measured)}, {"verdict", std::move(verdict)}});
-  };
-  claim("PID tracking error of joint 1 at t = 4 s is around 0.5",
-        "e1(4 s) = " + Fixed(e4(pid, 0)) + " with a torque output, " +
-            Fixed(e4(variants["pid_acceleration_output"], 0)) + " with an acceleration output (eq. 6 does not say which)",
-        "not reproduced: neither reading of eq. (6) gives 0.5");
-  claim("KFOSMC tracking error is zero (joint 1, t = 4 s)",
-        "on the arm e1(4 s) = " + Fixed(e4(kfosmc, 0)) + " (FOSMC " + Fixed(e4(fosmc, 0)) +
-            "); on the paper's linear model e1(4 s) = " + Fixed(e4(model_space, 0), 4),
-        "holds only in model space: the paper's KFOSMC drives dy/dt = K y + u, not the arm");
-  claim("FOSMC creates oscillation; KFOSMC does not",
-        "torque variation Σ|Δτ| joint 1: FOSMC " + Fixed(fosmc["metrics"]["torque_variation"][0].get<double>(), 0) +
-            ", KFOSMC (arm) " + Fixed(kfosmc["metrics"]["torque_variation"][0].get<double>(), 0) + ", PID " +
-            Fixed(pid["metrics"]["torque_variation"][0].get<double>(), 0),
-        "on the arm KFOSMC behaves like FOSMC: the oscillation is the surface's fractional dynamics, not the model");
-  claim("KFOSMC control signals are reduced significantly against PID and FOSMC",
-        "∫τ² dt (both joints): PID " + Fixed(effort(pid), 0) + ", FOSMC " + Fixed(effort(fosmc), 0) +
-            ", KFOSMC (arm) " + Fixed(effort(kfosmc), 0) + ", KFOSMC model space " + Fixed(effort(model_space), 1) +
-            " (of u, an acceleration-level input on the model)",
-        "holds only in model space, where u is not a torque on the arm");
-  claim("Appendix A's Coriolis term (second row -M2 L1 L2 sin θ2 θ̇1 θ̇2)",
-        "free-arm energy drift over 10 s: " + Fixed(drift_paper, 2) + " J with it, " +
-            Scientific(drift_lagrange) + " J with the Lagrangian term",
-        "wrong: it does not conserve energy; koopctl defaults to the Lagrangian term");
-  claim("FOSMC with K_r = 10, α = 10, β = 5, μ = 0.75 under ode45 (sample grid not given)",
-        std::string("at a 1 ms control period: ") + variants["fosmc_1ms"]["status"].get<std::string>() +
-            " at t = " + Fixed(variants["fosmc_1ms"]["t_end"].get<double>(), 4) + " s; stable at 0.1 ms",
-        "the sampled GL law needs T below about 0.17 ms with these gains");
-
-  std::vector<std::pair<std::string, const Json*>> rows;
-  for (const auto& run : runs) {
-    if (run["name"] != "free") rows.emplace_back(run["name"].get<std::string>(), &run);
-  }
-  for (const auto& [name, run] : variants.items()) rows.emplace_back(name, &run);
-
-  std::ostringstream md;
-  md << "# Reproduction of Rahmani & Redkar (2023), section 8\n\n"
-     << "Generated by `koopctl reproduce` (koopctl " << kVersion << ") from `" << args.problem.string()
-     << "`; every number below is in `reproduction.json` and `report.json` beside this file.\n\n"
-     << "## Claims\n\n| paper | measured | verdict |\n| --- | --- | --- |\n";
-  for (const auto& c : claims) {
-    md << "| " << c["claim"].get<std::string>() << " | " << c["measured"].get<std::string>() << " | "
-       << c["verdict"].get<std::string>() << " |\n";
-  }
-  md << "\n## Runs (20 s unless diverged)\n\n" << MetricsTable(rows)
-     << "\nRuns that act on the model (`kfosmc_model_space`) report the model's state and input, not "
-        "the arm's.\n\nFigures (the paper's Figs. 3-6): `figures/`, listed in `figures/figures.md`.\n";
-
-  Json out;
-  out["koopctl_version"] = kVersion;
-  out["command"] = "reproduce";
-  out["problem"] = args.problem.string();
-  out["claims"] = claims;
-  out["variants"] = variants;
-  out["energy_drift"] = {{"lagrange", drift_lagrange}, {"paper", drift_paper}};
-  const Json figures = Plot({args.out / "report.json", args.out / "figures"});
-  out["figures"] = figures;
-  io::OutputSet files;
-  files.AddJson(args.out / "reproduction.json", out);
-  files.Add(args.out / "claims.md", md.str());
-  files.Commit();
-  std::cout << md.str();
+  const Json out = ReproductionJson(r);  // 11. the summary, written last
+  const std::string md = ClaimsMarkdown(r);
+  io::OutputSet summary;
+  summary.AddJson(in.out / "reproduction.json", out);
+  summary.Add(in.out / "claims.md", md);
+  summary.Add(in.out / "figures" / "figures.md", FiguresIndex(r.figures));
+  summary.Commit();
+  std::cout << md;
   return out;
 }
 

@@ -69,12 +69,7 @@ RunOutcome RunController(const io::Problem& problem, io::NamedController& named)
   run["name"] = named.name;
   run["type"] = controller.type();
   run["acts_on"] = model_space ? "model" : "arm";
-  if (model_space) {
-    run["note"] =
-        "model space (paper eqs. 34-42): the law drives the linear model dy/dt = K y + u with the "
-        "paper's K, not the arm; q, dq are the model's y and tau1, tau2 the first two entries of u "
-        "(an acceleration-level input), so these metrics say nothing about the robot";
-  }
+  if (const std::string note = controller.Note(); !note.empty()) run["note"] = note;
   run["status"] = sim::ToString(result.status);
   run["t_end"] = result.t_end;
   if (!result.message.empty()) run["message"] = result.message;
@@ -87,6 +82,12 @@ RunOutcome RunController(const io::Problem& problem, io::NamedController& named)
 
 Json Simulate(const SimulateArgs& args) {
   io::OutputSet out;
+  Json report = SimulateInto(args, out);
+  out.Commit();
+  return report;
+}
+
+Json SimulateInto(const SimulateArgs& args, io::OutputSet& out) {
   // Inline KFOSMC recipes: collect on the simulated plant, identify, and keep both beside the report.
   Json recipes = Json::object();
   io::LoadOptions load;
@@ -119,7 +120,6 @@ Json Simulate(const SimulateArgs& args) {
     report["runs"].push_back(std::move(outcome.summary));
   }
   out.AddJson(args.out / "report.json", report);
-  out.Commit();
   return report;
 }
 

@@ -65,9 +65,10 @@ FosmcParams ReadFosmcParams(ConfigNode& spec, const ControllerContext& context) 
   p.beta = spec.Joint("beta", p.beta, Range::NonNegative());
   p.kr = spec.Joint("kr", p.kr, Range::Positive());
   p.mu = spec.Number("mu", p.mu, Range::Open(0, 1));
-  p.variant = spec.String("variant", "corrected", {"corrected", "paper"}) == "paper"
-                  ? FosmcParams::Variant::kPaper
-                  : FosmcParams::Variant::kCorrected;
+  const std::string variant = spec.String("variant", "corrected", {"corrected", "shortcut", "paper"});
+  p.variant = variant == "paper"      ? FosmcParams::Variant::kPaper
+              : variant == "shortcut" ? FosmcParams::Variant::kShortcut
+                                      : FosmcParams::Variant::kCorrected;
   ReadFractional(spec, p, context);
   p.Validate(spec.Location());
   return p;

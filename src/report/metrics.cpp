@@ -20,6 +20,8 @@ Json Metrics::ToJson() const {
   j["max_abs_torque"] = Pair(max_abs_torque);
   j["torque_variation"] = Pair(torque_variation);
   j["time_saturated"] = Pair(time_saturated);
+  j["oscillation"] = Pair(oscillation);
+  if (max_abs_surface) j["max_abs_surface"] = Pair(*max_abs_surface);
   Json at = Json::object();
   for (const auto& [t, e] : error_at) at[FormatDouble(t)] = Pair(e);
   j["error_at"] = at;
@@ -55,6 +57,7 @@ void MetricsAccumulator::Add(const sim::Sample& s) {
       if (te == s.t) m_.error_at[te] = e;
     }
   }
+  if (s.t >= kSettleTime) AddSettled(s);
   m_.max_abs_error = m_.max_abs_error.cwiseMax(abs_e);
   m_.max_abs_torque = m_.max_abs_torque.cwiseMax(s.tau.cwiseAbs());
   started_ = true;
@@ -62,6 +65,23 @@ void MetricsAccumulator::Add(const sim::Sample& s) {
   e_prev_ = e;
   tau_prev_ = s.tau;
   saturated_mask_prev_ = saturated_mask;
+}
+
+void MetricsAccumulator::AddSettled(const sim::Sample& s) {
+  if (!settled_) {
+    settled_ = true;
+    t_settled_ = s.t;
+    if (s.signals.size() >= 2) m_.max_abs_surface = Vec2::Zero();
+  }
+  const Vec2 de = s.ref.dq - s.dq;
+  for (int j = 0; j < 2; ++j) {
+    const double side = de[j] > kReversalBand ? 1.0 : de[j] < -kReversalBand ? -1.0 : 0.0;
+    if (side != 0 && de_sign_[j] != 0 && side != de_sign_[j]) reversals_[j] += 1;
+    if (side != 0) de_sign_[j] = side;
+  }
+  if (m_.max_abs_surface && s.signals.size() >= 2) {
+    *m_.max_abs_surface = m_.max_abs_surface->cwiseMax(Vec2(std::abs(s.signals[0]), std::abs(s.signals[1])));
+  }
 }
 
 sim::Observer MetricsAccumulator::AsObserver() {
@@ -72,6 +92,7 @@ Metrics MetricsAccumulator::Result() const {
   Metrics m = m_;
   m.duration = t_prev_ - t0_;
   if (m.duration > 0) m.rmse = (m.ise / m.duration).cwiseSqrt();
+  if (settled_ && t_prev_ > t_settled_) m.oscillation = reversals_ / (t_prev_ - t_settled_);
   return m;
 }
 

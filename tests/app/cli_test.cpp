@@ -100,26 +100,3 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace koopctl
-
-namespace koopctl {
-namespace {
-
-TEST(CliReproduceTest, WritesTheClaimsTableBesideTheRuns) {
-  const auto dir = testing::ScratchDir("reproduce");
-  const auto r = testing::RunCli("reproduce --problem " + kPaper + " --out " + dir.string() + " > /dev/null");
-  ASSERT_EQ(r.status, 0) << r.err;
-  const Json reproduction = Json::parse(testing::ReadText(dir / "reproduction.json"));
-  EXPECT_EQ(reproduction["claims"].size(), 6u);
-  // The printed-law and 1 ms variants are there, and the 1 ms one diverged (PAPER_NOTES).
-  EXPECT_EQ(reproduction["variants"]["fosmc_1ms"]["status"], "diverged");
-  EXPECT_LT(reproduction["energy_drift"]["lagrange"].get<double>(), 1e-6);
-  EXPECT_GT(reproduction["energy_drift"]["paper"].get<double>(), 1.0);
-  const std::string claims = testing::ReadText(dir / "claims.md");
-  EXPECT_NE(claims.find("| pid | arm | ok | 0.850, 0.205 |"), std::string::npos) << claims;
-  EXPECT_TRUE(std::filesystem::exists(dir / "report.json"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "kfosmc_model.json"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "figures" / "tracking_q1.png"));
-}
-
-}  // namespace
-}  // namespace koopctl

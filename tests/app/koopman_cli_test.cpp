@@ -89,8 +89,19 @@ TEST(CliKoopmanTest, ModelSpaceVariantIsLabelledAndTracksItsOwnModel) {
   EXPECT_EQ(run["acts_on"], "model");
   EXPECT_NE(run["note"].get<std::string>().find("not the arm"), std::string::npos);
   EXPECT_EQ(run["status"], "ok");
-  // The paper's claim holds on its own model (and only there): e(4 s) ≈ 0.
-  EXPECT_LT(std::abs(run["metrics"]["error_at"]["4"][0].get<double>()), 0.01);
+  // With the corrected law the model slides (s = e + α D^μ e + β D^-μ e → 0 as exp(-K_r t)), and
+  // on the surface e decays only as slowly as the fractional dynamics allow: |e1(4 s)| is tenths.
+  EXPECT_LT(std::max(run["metrics"]["max_abs_surface"][0].get<double>(),
+                     run["metrics"]["max_abs_surface"][1].get<double>()), 1e-3);
+  EXPECT_GT(std::abs(run["metrics"]["error_at"]["4"][0].get<double>()), 0.1);
+  // The paper's figure (e(4 s) ≈ 0) needs the shortcut law, which does not slide: its dropped
+  // initial-value terms act as extra gain on the error.
+  const auto shortcut = ScratchDir("model_space_shortcut");
+  ASSERT_EQ(RunCli("simulate " + SourcePath("problems/paper_2dof.json") +
+                   " --controllers kfosmc_model_space --set controllers.kfosmc_model_space.variant=shortcut --out " +
+                   shortcut.string()).status, 0);
+  const Json old = Json::parse(ReadText(shortcut / "report.json"))["runs"][0];
+  EXPECT_LT(std::abs(old["metrics"]["error_at"]["4"][0].get<double>()), 0.01);
 }
 
 using testing::BadCase;

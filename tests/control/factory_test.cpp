@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <fstream>
 
 #include "koopctl/core/error.hpp"
@@ -100,14 +102,16 @@ TEST(ControllerFactoryTest, ErrorsNameTheKey) {
 
 TEST(ControllerFactoryTest, KfosmcInvertsTheModelsInputGain) {
   // On the double integrator the model's acceleration is exactly τ, so KFOSMC's torque is the
-  // FOSMC law's desired acceleration: at the first sample (Caputo terms zero, RL integral ~0)
-  // v = q̈_d + K_r s with s = ė.
+  // FOSMC law's desired acceleration. At the first sample, with e = 0 (Caputo terms and the RL
+  // integral zero), s = ė and the corrected law's D_RL^μ ė is one GL term T^-μ ė:
+  // v = q̈_d + α T^-μ ė + K_r s, with α = K_r = 10, μ = 0.75 (the defaults) and T = 1 ms.
   auto c = Make(MinimalSpec("kfosmc"));
   const ControlInput in{0.0, Vec2(0.3, 0.1), Vec2(0.0, 0.2), Vec2(0.3, 0.1), Vec2(1, 1), Vec2(0.5, -0.5)};
   const Vec2 de = in.dq_ref - in.dq;
-  const Vec2 expected = in.ddq_ref + 10 * de;
-  // λ = 1e-9 relative regularization and the RL integral h^μ e = 0 here: agreement to ~1e-8.
-  EXPECT_NEAR((c->Compute(in) - expected).norm(), 0, 1e-7);
+  const Vec2 expected = in.ddq_ref + 10 * std::pow(1e-3, -0.75) * de + 10 * de;
+  // λ = 1e-9 relative regularization shrinks τ by about 1e-9 relative (|v| ≈ 2e3 here): agreement
+  // to 1e-8 of |v|.
+  EXPECT_NEAR((c->Compute(in) - expected).norm(), 0, 1e-8 * expected.norm());
 }
 
 TEST(ControllerFactoryTest, KfosmcClampsToItsTorqueLimit) {

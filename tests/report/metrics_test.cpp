@@ -73,5 +73,41 @@ TEST(MetricsTest, JsonUsesTheContractKeys) {
   EXPECT_TRUE(j["error_at"].contains("1.5707963267948966"));
 }
 
+// Velocity error ė(t) = f(t) (reference velocity f, q̇ = 0) sampled every 1e-3 s on [0, t_end].
+template <class F>
+Metrics VelocityErrorMetrics(F f, double t_end, std::vector<double> surface = {}) {
+  MetricsAccumulator acc(std::vector<double>{});
+  const long n = std::lround(t_end / 1e-3);
+  for (long k = 0; k <= n; ++k) {
+    const double t = t_end * k / n;
+    sim::Sample s{t, Vec2::Zero(), Vec2::Zero(), Vec2::Zero(), Vec2::Zero(),
+                  {Vec2::Zero(), Vec2(f(t), 0), Vec2::Zero()}, surface};
+    acc.Add(s);
+  }
+  return acc.Result();
+}
+
+TEST(MetricsTest, OscillationCountsVelocityErrorReversalsPerSecondAfterOneSecond) {
+  // sin 5t crosses zero at t = kπ/5; on [1, 1 + 2π] that is k = 2..11, ten reversals in 2π s.
+  const double t_end = 1 + 2 * std::numbers::pi;
+  const Metrics m = VelocityErrorMetrics([](double t) { return std::sin(5 * t); }, t_end);
+  // The settled window starts at the first sample at or after 1 s, which is t = 1 up to rounding.
+  EXPECT_NEAR(m.oscillation[0], 10 / (2 * std::numbers::pi), 1e-3);
+  EXPECT_EQ(m.oscillation[1], 0.0);
+  // Noise inside the band ±δ counts nothing; the same noise at 3δ counts every sign flip.
+  const Metrics quiet = VelocityErrorMetrics([](double t) { return std::lround(t * 1e3) % 2 ? 5e-4 : -5e-4; }, 3.0);
+  EXPECT_EQ(quiet.oscillation[0], 0.0);
+  const Metrics loud = VelocityErrorMetrics([](double t) { return std::lround(t * 1e3) % 2 ? 3e-3 : -3e-3; }, 3.0);
+  EXPECT_NEAR(loud.oscillation[0], 1000.0, 1.0);  // one flip per 1 ms sample over 2 s: 1999 / 2 s
+}
+
+TEST(MetricsTest, SurfaceMaximumIsTakenAfterTheSettlingTimeOnlyWhenSignalsAreRecorded) {
+  const std::vector<double> signals{0.25, -0.5};
+  const Metrics with = VelocityErrorMetrics([](double) { return 0.0; }, 2.0, signals);
+  ASSERT_TRUE(with.max_abs_surface.has_value());
+  EXPECT_EQ(*with.max_abs_surface, Vec2(0.25, 0.5));
+  EXPECT_FALSE(VelocityErrorMetrics([](double) { return 0.0; }, 2.0).max_abs_surface.has_value());
+}
+
 }  // namespace
 }  // namespace koopctl::report

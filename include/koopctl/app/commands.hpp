@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "koopctl/core/config.hpp"
+#include "koopctl/io/output.hpp"
 #include "koopctl/io/problem.hpp"
 
 namespace koopctl::app {
@@ -31,5 +32,9 @@ RunOutcome RunController(const io::Problem& problem, io::NamedController& contro
 
 /// `koopctl simulate`: writes out/report.json and out/<run>.csv. Returns the report.
 Json Simulate(const SimulateArgs& args);
+
+/// As Simulate, but stages the files in `out` for the caller to commit (`reproduce` writes
+/// nothing before all of its runs are done).
+Json SimulateInto(const SimulateArgs& args, io::OutputSet& out);
 
 }  // namespace koopctl::app

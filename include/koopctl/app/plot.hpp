@@ -25,6 +25,8 @@
 // beside DIR and moved into place together (io::OutputSet).
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "koopctl/core/config.hpp"
 
@@ -33,9 +35,29 @@ namespace koopctl::app {
 struct PlotArgs {
   std::filesystem::path report;  ///< a report.json written by simulate (or reproduce)
   std::filesystem::path out;     ///< output folder
+  /// For callers that compose figures from several reports (`reproduce`): only these figures
+  /// (names as above, e.g. "tracking_q1"; empty = all), file names prefixed by `prefix`, and no
+  /// figures.md when `index` is false.
+  std::vector<std::string> only;
+  std::string prefix;
+  bool index = true;
 };
 
 /// Writes the figures; returns {"figures": [{"name", "png", "script", "caption"}, ...]}.
 Json Plot(const PlotArgs& args);
+
+/// A figure drawn by a caller's own gnuplot script. The script must write `name`.png into the
+/// working folder (set output '<name>.png') and read data by paths relative to the output folder.
+struct GnuplotFigure {
+  std::string name, script, caption;
+};
+
+/// Renders the scripts in a scratch folder beside `out` (a sibling, so relative paths resolve the
+/// same), then moves every script and PNG into `out` together. Returns the figures as Plot does.
+/// Throws RunError if gnuplot fails (nothing is then written).
+Json RenderFigures(const std::filesystem::path& out, const std::vector<GnuplotFigure>& figures);
+
+/// The PNG terminal line every koopctl figure uses (900x500, no enhanced text).
+std::string FigureTerminal();
 
 }  // namespace koopctl::app

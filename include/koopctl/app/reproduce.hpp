@@ -1,15 +1,26 @@
 #pragma once
-// `koopctl reproduce`: the seed paper's study, end to end.
+// `koopctl reproduce`: the seed paper's study, end to end, into DIR (default results/paper).
 //
-// 1. `simulate` of the paper's problem (all its controllers) into DIR (report.json, trajectories,
-//    the KFOSMC model identified from collected data).
-// 2. The variants where the paper is wrong or silent (PAPER_NOTES): PID with acceleration output,
-//    FOSMC with the printed equivalent control, with RL and with Caputo operators on every term,
-//    FOSMC sampled at 1 ms, and the free arm's energy drift with each Coriolis term.
-// 3. A table of the quantities the paper's figures show (error at 4 s, IAE, RMSE, peak and
-//    integrated torque) beside each of its claims, with a verdict: DIR/claims.md, printed to
-//    stdout, and DIR/reproduction.json.
-// 4. The paper's figures (Figs. 3–6) from the report: DIR/figures (see plot.hpp).
+//  1. Reads and validates every input before anything runs: the paper's problem (it must have the
+//     controllers pid, fosmc, kfosmc, kfosmc_model_space), the mismatch problem, the collect
+//     problem and the identification config (by default payload_mismatch.json, arm_collect.json and
+//     arm_identify.json beside the problem). Bad input: InputError (exit 2), DIR untouched.
+//  2. The paper's runs (DIR/report.json, DIR/<run>.csv, the KFOSMC model identified from
+//     collected data). The free arm is not among them: it is no tracking controller.
+//  3. The three sliding laws side by side (corrected, shortcut, printed): DIR/laws/.
+//  4. Variants where the paper is silent: PID with the other output reading, FOSMC with RL and
+//     with Caputo operators everywhere, with a 50 N·m torque limit, and sampled at 1 ms.
+//  5. FOSMC's control-period stability boundary, bisected to 2 µs.
+//  6. The free arm's energy drift with each Coriolis term: DIR/energy.csv.
+//  7. The identification study (reproduce_steps.hpp): DIR/identification/.
+//  8. The mismatch experiment (payload_mismatch.json): DIR/mismatch/.
+//  9. The claims (claims.hpp), each with criterion, measured values and a computed verdict.
+// 10. Figures: DIR/figures (the paper's Figs. 3-6 without the free arm, the three laws' sliding
+//     surfaces, mismatch tracking, energy, Koopman eigenvalues, a held-out prediction), indexed in
+//     DIR/figures/figures.md.
+// 11. DIR/reproduction.json and DIR/claims.md (also printed to stdout).
+// Steps 2-8 compute in memory; their files are written together after step 9. The same inputs
+// give the same bytes (no timings are written).
 
 #include <filesystem>
 
@@ -20,6 +31,8 @@ namespace koopctl::app {
 struct ReproduceArgs {
   std::filesystem::path problem = "problems/paper_2dof.json";
   std::filesystem::path out = "results/paper";
+  /// Empty: the file of that name beside `problem`.
+  std::filesystem::path mismatch, collect, identify;
 };
 
 /// Returns the reproduction JSON (also written to out/reproduction.json).

@@ -38,6 +38,9 @@ class Controller {
   virtual std::vector<std::string> SignalNames() const { return {}; }
   /// Writes the signals of the last Compute(), SignalNames().size() values.
   virtual void Signals(std::span<double> out) const { (void)out; }
+  /// What a report must say about runs of this controller (e.g. that it acts on a model, not the
+  /// arm, or that its law is not a sliding mode); empty when nothing.
+  virtual std::string Note() const { return {}; }
 };
 
 }  // namespace koopctl::control

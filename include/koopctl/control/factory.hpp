@@ -1,7 +1,8 @@
 #pragma once
 // The one factory that builds every controller from its problem-file block. Types (contract):
 //   "pid"    kp, ki, kd (number or [2]), output "torque"|"acceleration", integral_limit, model
-//   "fosmc"  alpha, beta, kr (number or [2]), mu, variant "corrected"|"paper",
+//   "fosmc"  alpha, beta, kr (number or [2]), mu, variant "corrected"|"shortcut"|"paper"
+//            (fractional_surface.hpp),
 //            fractional {method "exact"|"fast" (default "fast"), tolerance, form}, model
 //   "kfosmc" the fosmc keys, mode "arm"|"model_space", regularization, torque_limit (default: the
 //            plant's), and model: a model file

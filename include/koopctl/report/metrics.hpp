@@ -7,8 +7,16 @@
 //   max_abs_torque = max |τ_k|, torque_variation = Σ|τ_k - τ_k-1| (the chattering index)
 //   time_saturated = time the torque limit clipped the command
 //   error_at[t] = e(t), linearly interpolated between samples (the paper quotes e1 at t = 4 s).
+// After the settling time t_s = 1 s (the initial transient is not what "oscillation" means):
+//   oscillation = reversals of the velocity error ė = q̇_d - q̇ per second, a reversal counted when
+//                 ė passes from below -δ to above +δ or back (δ = 1e-3 rad/s, so that numerical
+//                 noise around a perfectly tracked ė = 0 counts nothing). A sinusoidal residual
+//                 error at the reference's 1 rad/s gives 1/π ≈ 0.32; chattering gives many more.
+//   max_abs_surface = max |s_j(t_k)| over t_k >= t_s, for runs whose first two signals are the
+//                 sliding surface s1, s2 (present only when the run records signals).
 
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "koopctl/core/config.hpp"
@@ -20,6 +28,8 @@ struct Metrics {
   Vec2 iae = Vec2::Zero(), ise = Vec2::Zero(), itae = Vec2::Zero(), rmse = Vec2::Zero();
   Vec2 max_abs_error = Vec2::Zero(), effort = Vec2::Zero(), max_abs_torque = Vec2::Zero();
   Vec2 torque_variation = Vec2::Zero(), time_saturated = Vec2::Zero();
+  Vec2 oscillation = Vec2::Zero();  ///< ė reversals per second after settle_time
+  std::optional<Vec2> max_abs_surface;  ///< max |s_j| after settle_time, if signals recorded
   std::map<double, Vec2> error_at;  ///< only the requested times the run reached
   double duration = 0;              ///< t of the last sample - t of the first
   /// Per-joint arrays under the contract keys; error_at keyed by the shortest decimal of t ("4").
@@ -28,18 +38,25 @@ struct Metrics {
 
 class MetricsAccumulator {
  public:
+  static constexpr double kSettleTime = 1.0;      ///< t_s [s]
+  static constexpr double kReversalBand = 1e-3;   ///< δ [rad/s]
   explicit MetricsAccumulator(std::vector<double> error_times = {4.0});
   void Add(const sim::Sample& sample);
   sim::Observer AsObserver();
   Metrics Result() const;
 
  private:
+  void AddSettled(const sim::Sample& sample);
   std::vector<double> error_times_;
   Metrics m_;
   bool started_ = false;
   double t0_ = 0, t_prev_ = 0;
   Vec2 e_prev_, tau_prev_;
   Vec2 saturated_mask_prev_ = Vec2::Zero();
+  Vec2 reversals_ = Vec2::Zero();
+  Vec2 de_sign_ = Vec2::Zero();  // last side of the band ė was on: -1, +1, or 0 (not yet left it)
+  double t_settled_ = 0;         // first sample time at or after t_s
+  bool settled_ = false;
 };
 
 }  // namespace koopctl::report

@@ -1,5 +1,5 @@
 # koopctl plot: Joint 2: sliding surface s2 (not in the paper)
-# From ../report.json; re-run from this folder: gnuplot surface_s2.gp
+# From ../laws/report.json; re-run from this folder: gnuplot surface_s2.gp
 set encoding utf8
 set terminal pngcairo size 900,500 noenhanced font 'Sans,10'
 set output 'surface_s2.png'
@@ -11,6 +11,6 @@ set ylabel 's2 (sliding surface)'
 set grid
 set key below center horizontal Left reverse spacing 1.1 width 2
 set xrange [0:20]
-plot '../fosmc.csv' using 't':'s2' with lines lw 2.2 lc rgb '#D55E00' title 'fosmc', \
-     '../kfosmc.csv' using 't':'s2' with lines lw 1.8 lc rgb '#009E73' title 'kfosmc', \
-     '../kfosmc_model_space.csv' using 't':'s2' with lines lw 1.4 lc rgb '#CC79A7' title 'kfosmc_model_space (model, not arm)'
+plot '../laws/fosmc_corrected_law.csv' using 't':'s2' with lines lw 2.6 lc rgb '#0072B2' title 'fosmc_corrected_law', \
+     '../laws/fosmc_shortcut_law.csv' using 't':'s2' with lines lw 2.2 lc rgb '#D55E00' title 'fosmc_shortcut_law', \
+     '../laws/fosmc_paper_law.csv' using 't':'s2' with lines lw 1.8 lc rgb '#009E73' title 'fosmc_paper_law'

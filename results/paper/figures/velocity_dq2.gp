@@ -14,5 +14,4 @@ set xrange [0:20]
 plot '../pid.csv' using 't':'dq2' with lines lw 2.6 lc rgb '#0072B2' title 'pid', \
      '../fosmc.csv' using 't':'dq2' with lines lw 2.2 lc rgb '#D55E00' title 'fosmc', \
      '../kfosmc.csv' using 't':'dq2' with lines lw 1.8 lc rgb '#009E73' title 'kfosmc', \
-     '../kfosmc_model_space.csv' using 't':'dq2' with lines lw 1.4 lc rgb '#CC79A7' title 'kfosmc_model_space (model, not arm)', \
-     '../free.csv' using 't':'dq2' with lines lw 1 lc rgb '#E69F00' title 'free'
+     '../kfosmc_model_space.csv' using 't':'dq2' with lines lw 1.4 lc rgb '#CC79A7' title 'kfosmc_model_space (model, not arm)'

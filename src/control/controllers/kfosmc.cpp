@@ -126,6 +126,15 @@ void ModelSpaceKfosmc::Reset() {
   u_.setZero();
 }
 
+std::string ModelSpaceKfosmc::Note() const {
+  std::string note =
+      "model space (paper eqs. 34-42): the law drives the linear model dy/dt = K y + u with the "
+      "paper's K, not the arm; q, dq are the model's y and tau1, tau2 the first two entries of u "
+      "(an acceleration-level input), so these metrics say nothing about the robot";
+  const std::string caveat = FractionalSurface<4>::Caveat(surface_.params());
+  return caveat.empty() ? note : note + "; " + caveat;
+}
+
 void ModelSpaceKfosmc::Signals(std::span<double> out) const {
   for (int i = 0; i < 4; ++i) out[i] = surface_.s()[i];
 }

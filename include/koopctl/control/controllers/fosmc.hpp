@@ -4,19 +4,22 @@
 //
 //   e = q_d - q,  ė = q̇_d - q̇
 //   s = ė + α D^μ e + β D^-μ e                                            (eq. 8)
-//   corrected (default, PAPER_NOTES item 3):
-//     v = q̈_d + α D^(1+μ) e + β D^(1-μ) e + K_r s,   D^(1+μ) e := D^μ ė (measured velocities)
-//   paper (eqs. 9–14 as printed):
-//     v = q̈_d + α μ D^(1+μ) e - β μ D^(1-μ) e + K_r s
-//   τ = M̂(q) v + ĥ(q, q̇) + Ĝ(q) + F̂(q̇)
+//   v = q̈_d + w(e, ė),  τ = M̂(q) v + ĥ(q, q̇) + Ĝ(q) + F̂(q̇)               (eqs. 12–14)
 //
-// With the corrected law and an exact nominal model, ṡ = -K_r s. The operators are Grünwald–
-// Letnikov sums sampled at the control period. `form` chooses, per group, whether an operator acts
-// on the signal itself (Riemann–Liouville) or on its deviation from the first sample (Caputo):
-// the derivative group (the positive orders D^μ e, D^μ ė and D^(1-μ) e) and the integral group
-// (D^-μ e). The form decides the outcome (the table in PAPER_NOTES): an RL derivative of
-// e(0) ≠ 0 is singular at t = 0 (D^a c = c t^-a / Γ(1-a)); a Caputo integral loses its action on
-// the initial error. Default: Caputo derivatives, RL integral.
+// w is the surface's law (fractional_surface.hpp): `corrected` (default) cancels the exact
+// derivative of s for the chosen operator forms, initial-value terms included, so that with an exact
+// nominal model s(t) = s(0⁺) exp(-K_r t) from any initial error (the paper's e(0) = (-π/2, -π/4),
+// ė(0) = (1, 1) included; tests/control/fosmc_test.cpp); `shortcut` is the law that takes
+// D^(1±μ) e = D^(±μ) ė and so holds only from rest; `paper` is eqs. (9)–(12) as printed. The
+// corrected law with an RL derivative form has no usable version (its initial-value term is not
+// integrable): such runs carry a Note(). D^μ ė uses the measured velocities.
+//
+// The operators are Grünwald–Letnikov sums sampled at the control period T. `form` chooses, per
+// group, whether an operator acts on the signal itself (Riemann–Liouville) or on its deviation
+// from the first sample (Caputo): the derivative group (the α term) and the integral group (the β
+// term). Default: Caputo derivative, RL integral. Sampling costs two things that the problem file
+// and the report make visible: a one-sample kick α T^-μ ė(0) at t = 0 (plant.torque_limit clips
+// it) and a largest stable period (the feed-through α T^-μ of the newest ė).
 
 #include <memory>
 
@@ -55,6 +58,7 @@ class Fosmc final : public Controller {
   std::string type() const override { return "fosmc"; }
   std::vector<std::string> SignalNames() const override { return {"s1", "s2"}; }
   void Signals(std::span<double> out) const override;
+  std::string Note() const override { return FractionalSurface<2>::Caveat(surface_.params()); }
 
  private:
   std::shared_ptr<const model::ManipulatorPlant> nominal_;

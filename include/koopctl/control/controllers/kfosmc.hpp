@@ -43,6 +43,7 @@ class Kfosmc final : public Controller {
   std::string type() const override { return "kfosmc"; }
   std::vector<std::string> SignalNames() const override { return {"s1", "s2"}; }
   void Signals(std::span<double> out) const override;
+  std::string Note() const override { return FractionalSurface<2>::Caveat(surface_.params()); }
 
  private:
   std::shared_ptr<const koopman::KoopmanModel> model_;
@@ -72,6 +73,7 @@ class ModelSpaceKfosmc final : public Controller {
   std::string type() const override { return "kfosmc"; }
   std::vector<std::string> SignalNames() const override { return {"s1", "s2", "s3", "s4"}; }
   void Signals(std::span<double> out) const override;
+  std::string Note() const override;
 
   const Eigen::Matrix4d& K() const { return K_; }
   const Vec4& LastInput() const { return u_; }

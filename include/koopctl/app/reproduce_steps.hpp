@@ -1,0 +1,79 @@
+#pragma once
+// The studies `koopctl reproduce` runs besides the paper's problem, each a function that computes
+// in memory and stages its files in an io::OutputSet (nothing is written until the caller commits).
+// Exposed for tests (tests/app/reproduce_test.cpp).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "koopctl/app/claims.hpp"
+#include "koopctl/app/commands.hpp"
+#include "koopctl/core/config.hpp"
+#include "koopctl/io/output.hpp"
+
+namespace koopctl::app {
+
+/// One controller of a problem file under overrides: its report entry and trajectory CSV.
+RunOutcome RunVariant(const std::filesystem::path& problem, const std::string& controller,
+                      const std::vector<std::string>& overrides);
+
+/// The control-period stability boundary of one controller: the largest period found stable over
+/// the whole horizon and the smallest found to diverge, at most `tolerance` apart (bisection, with
+/// the problem's period as the first guess, doubled or halved until the boundary is bracketed).
+struct StabilityBoundary {
+  double stable_period = 0, diverged_period = 0;
+  int runs = 0;  ///< simulations it took
+  Json ToJson() const;
+};
+/// Throws RunError if no bracket is found between 1 µs and 0.1 s.
+StabilityBoundary BisectStability(const std::filesystem::path& problem, const std::string& controller,
+                                  double tolerance = 2e-6);
+
+/// The free arm's energy E(t) - E(0) over 10 s from q = (0.3, 0.2), q̇ = (0.1, -0.2) with each
+/// Coriolis form (Dormand–Prince, rtol = atol = 1e-12, sampled every 10 ms): the largest |drift|
+/// of each, and the CSV t, lagrange, paper (PAPER_NOTES item 1).
+struct EnergyStudy {
+  double drift_lagrange = 0, drift_paper = 0;
+  std::string csv;
+};
+EnergyStudy StudyEnergy();
+
+/// The identification study: training and held-out data collected on the paper's arm by the
+/// collect problem (held-out: the same block with seed + 1000 and a quarter of the episodes),
+/// plain DMD (identity lift, inputs through B) and the recommended config fitted to the training
+/// data, each validated on the held-out data at horizons 1, 10 and 50 with koopman::Validate, and
+/// both models' 50-step predictions over held-out episode 0, restarted from the measured state
+/// every 50 samples. Stages under `dir`:
+/// train.csv, test.csv, dmd_model.json, edmdc_model.json, eigenvalues_<model>.csv (re, im) and
+/// prediction.csv (t, truth and each model's rollout of q1, q2, dq1, dq2). Returns the JSON summary.
+Json StudyIdentification(const std::filesystem::path& collect_problem, const std::filesystem::path& identify_config,
+                         const std::filesystem::path& dir, io::OutputSet& out);
+
+/// The horizons of the identification study, and the one of its prediction figure.
+inline const std::vector<int> kStudyHorizons{1, 10, 50};
+inline constexpr int kPredictionHorizon = 50;
+
+/// Everything `reproduce` measured, held in memory until the summary is written.
+struct Reproduction {
+  std::filesystem::path problem;
+  std::string pid_other_output;  ///< "acceleration" or "torque": the reading the problem's PID does not use
+  Json report;                   ///< the paper's runs (report.json)
+  Json laws;                     ///< the three sliding laws (laws/report.json)
+  Json variants;                 ///< run summaries by name
+  StabilityBoundary boundary;
+  EnergyStudy energy;
+  Json identification;  ///< StudyIdentification's summary
+  Json mismatch;        ///< the mismatch problem's report (mismatch/report.json)
+  std::vector<Claim> claims;
+  Json figures;  ///< [{name, png, script, caption}]
+};
+
+/// reproduction.json: the claims, variants, laws, boundary, energy, identification, mismatch and
+/// figures (no timings: the same inputs give the same bytes).
+Json ReproductionJson(const Reproduction& r);
+/// claims.md: the claims (criterion, measured, verdict), then the tables. Sections that README.md
+/// repeats are fenced by <!-- begin:NAME --> / <!-- end:NAME --> (tests/app/readme_test.cpp).
+std::string ClaimsMarkdown(const Reproduction& r);
+
+}  // namespace koopctl::app

@@ -1,0 +1,15 @@
+# koopctl plot: Joint 1: tracking error e1 = q1_ref - q1 (paper Fig. 4)
+# From ../mismatch/report.json; re-run from this folder: gnuplot mismatch_error_q1.gp
+set encoding utf8
+set terminal pngcairo size 900,500 noenhanced font 'Sans,10'
+set output 'mismatch_error_q1.png'
+set datafile separator comma
+set datafile columnheaders
+set title 'Joint 1: tracking error e1 = q1_ref - q1'
+set xlabel 't [s]'
+set ylabel 'e1 [rad]'
+set grid
+set key below center horizontal Left reverse spacing 1.1 width 2
+set xrange [0:20]
+plot '../mismatch/fosmc.csv' using 't':(column('q1_ref') - column('q1')) with lines lw 2.6 lc rgb '#0072B2' title 'fosmc', \
+     '../mismatch/kfosmc.csv' using 't':(column('q1_ref') - column('q1')) with lines lw 2.2 lc rgb '#D55E00' title 'kfosmc'

@@ -1,0 +1,165 @@
+// `koopctl reproduce` end to end, as a user runs it: what issue 8 says it must show.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "cli_helpers.hpp"
+#include "koopctl/core/config.hpp"
+#include "koopctl/core/csv.hpp"
+
+namespace koopctl {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ReadText;
+using testing::RunCli;
+using testing::ScratchDir;
+using testing::SourcePath;
+
+const std::string kPaper = SourcePath("problems/paper_2dof.json");
+
+Json ReadJson(const fs::path& path) { return Json::parse(ReadText(path)); }
+
+const Json& ClaimById(const Json& reproduction, const std::string& id) {
+  for (const auto& c : reproduction["claims"]) {
+    if (c["id"] == id) return c;
+  }
+  throw std::runtime_error("no claim " + id);
+}
+
+// A copy of problems/ with one key of the paper's problem changed (the siblings it reads come along).
+fs::path ProblemsCopy(const std::string& name, const std::string& key_path, const Json& value) {
+  const fs::path dir = ScratchDir(name);
+  fs::copy(SourcePath("problems"), dir / "problems", fs::copy_options::recursive);
+  Json problem = ReadJson(dir / "problems" / "paper_2dof.json");
+  problem[Json::json_pointer(key_path)] = value;
+  std::ofstream(dir / "problems" / "paper_2dof.json") << problem.dump(2);
+  return dir / "problems" / "paper_2dof.json";
+}
+
+std::string Status(const fs::path& dir, double period) {
+  const auto r = RunCli("simulate " + kPaper + " --controllers fosmc --set simulation.control_period=" +
+                        FormatDouble(period) + " --out " + dir.string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  return ReadJson(dir / "report.json")["runs"][0]["status"].get<std::string>();
+}
+
+TEST(ReproduceTest, PaperStudyIsComputedConsistentAndRepeatable) {
+  const fs::path a = ScratchDir("reproduce_a"), b = ScratchDir("reproduce_b");
+  for (const fs::path& dir : {a, b}) {
+    const auto r = RunCli("reproduce --problem " + kPaper + " --out " + dir.string() + " > /dev/null");
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  // Must-show 5: the same inputs give the same bytes.
+  for (const char* file : {"report.json", "reproduction.json", "claims.md", "laws/report.json"}) {
+    EXPECT_EQ(ReadText(a / file), ReadText(b / file)) << file;
+  }
+  const Json rep = ReadJson(a / "reproduction.json");
+
+  // Every claim has its computed parts; the ids are the issue's (plus fosmc_sliding).
+  std::set<std::string> ids;
+  for (const auto& c : rep["claims"]) {
+    ids.insert(c["id"].get<std::string>());
+    EXPECT_TRUE(c["holds"].is_boolean());
+    EXPECT_TRUE(c["measured"].is_object() && !c["measured"].empty()) << c["id"];
+    EXPECT_FALSE(c["criterion"].get<std::string>().empty());
+  }
+  EXPECT_EQ(ids, (std::set<std::string>{"pid_error_4s", "kfosmc_zero_error", "fosmc_oscillation", "kfosmc_effort",
+                                        "coriolis_energy", "fosmc_sampling", "fosmc_sliding"}));
+
+  // Must-show 1: the corrected (default) law slides, max |s_j| over [1, 20] s <= 1e-3; the
+  // shortcut settles near -0.35 (PAPER_NOTES).
+  const Json& sliding = ClaimById(rep, "fosmc_sliding");
+  EXPECT_TRUE(sliding["holds"].get<bool>());
+  EXPECT_LE(sliding["measured"]["max_abs_s_after_1s"]["problem_law"].get<double>(), 1e-3);
+  EXPECT_GT(sliding["measured"]["max_abs_s_after_1s"]["shortcut"].get<double>(), 0.3);
+
+  // Must-show 2 (paper gains): e1(4 s) = 0.85 is not "around 0.5". The energy claim fails: the
+  // appendix term drifts by tens of joules (PAPER_NOTES: 46.9 J).
+  EXPECT_FALSE(ClaimById(rep, "pid_error_4s")["holds"].get<bool>());
+  EXPECT_NEAR(ClaimById(rep, "pid_error_4s")["measured"]["e1_4s"].get<double>(), 0.849, 0.002);
+  EXPECT_FALSE(ClaimById(rep, "coriolis_energy")["holds"].get<bool>());
+  EXPECT_GT(rep["energy_drift"]["paper"].get<double>(), 10.0);
+  EXPECT_LT(rep["energy_drift"]["lagrange"].get<double>(), 1e-6);
+
+  // Must-show 3: the boundary, 2 µs wide, checked by simulate at both ends.
+  const double stable = rep["fosmc_stability_boundary"]["stable_period"].get<double>();
+  const double diverged = rep["fosmc_stability_boundary"]["diverged_period"].get<double>();
+  EXPECT_GT(diverged, stable);
+  EXPECT_LE(diverged - stable, 2e-6);
+  EXPECT_EQ(Status(ScratchDir("reproduce_stable"), stable), "ok");
+  EXPECT_EQ(Status(ScratchDir("reproduce_diverged"), diverged), "diverged");
+
+  // Must-show 4: the identification study's numbers are koopctl validate's on the same files.
+  for (const char* model : {"dmd", "edmdc"}) {
+    for (const int h : {1, 10, 50}) {
+      const fs::path out = ScratchDir("reproduce_validate") / "v.json";
+      const auto r = RunCli("validate " + (a / "identification" / (std::string(model) + "_model.json")).string() + " " +
+                            (a / "identification" / "test.csv").string() + " --horizon " + std::to_string(h) +
+                            " --out " + out.string());
+      ASSERT_EQ(r.status, 0) << r.err;
+      const Json v = ReadJson(out);
+      const Json& study = rep["identification"]["models"][model]["validation"][std::to_string(h)];
+      ASSERT_EQ(study["nrmse"].size(), 4u);
+      // The validate report may hold several horizons (issue 10): find ours, else the top level.
+      const Json& measured = v.contains("nrmse") ? v : v["horizons"][std::to_string(h)];
+      for (int i = 0; i < 4; ++i) {
+        // Same model file, same data file, same code: equal to rounding (the study validates the
+        // data in memory, validate reads it back from the CSV's shortest round-trip decimals).
+        EXPECT_NEAR(study["nrmse"][i].get<double>(), measured["nrmse"][i].get<double>(),
+                    1e-12 * std::abs(measured["nrmse"][i].get<double>()))
+            << model << " h = " << h << " state " << i;
+      }
+    }
+  }
+  // EDMDc predicts the held-out data better than plain DMD at every horizon.
+  for (const char* h : {"1", "10", "50"}) {
+    const Json& dmd = rep["identification"]["models"]["dmd"]["validation"][h]["nrmse"];
+    const Json& edmdc = rep["identification"]["models"]["edmdc"]["validation"][h]["nrmse"];
+    EXPECT_LT(edmdc[2].get<double>(), dmd[2].get<double>()) << h;
+  }
+
+  // The figures exist, and the free arm is not in the paper's tracking figure.
+  for (const char* png : {"koopman_eigenvalues.png", "prediction_dq1.png", "energy.png", "surface_s1.png",
+                          "surface_s2.png", "mismatch_tracking_q1.png", "tracking_q1.png", "torque_tau1.png"}) {
+    EXPECT_TRUE(fs::is_regular_file(a / "figures" / png)) << png;
+    EXPECT_NE(ReadText(a / "figures" / "figures.md").find(png), std::string::npos) << png;
+  }
+  EXPECT_EQ(ReadText(a / "figures" / "tracking_q1.gp").find("free"), std::string::npos);
+  const std::string surface = ReadText(a / "figures" / "surface_s1.gp");
+  for (const char* law : {"fosmc_corrected_law", "fosmc_shortcut_law", "fosmc_paper_law"}) {
+    EXPECT_NE(surface.find(law), std::string::npos) << law;
+  }
+  // The mismatch experiment's runs are in the reproduction.
+  EXPECT_EQ(rep["mismatch"]["runs"].size(), 2u);
+}
+
+TEST(ReproduceTest, PidGainsThatGiveHalfARadianMakeTheClaimHold) {
+  // Must-show 2: with kp = [90, 90] e1(4 s) is about 0.50, and pid_error_4s holds.
+  const fs::path problem = ProblemsCopy("reproduce_kp90", "/controllers/pid/kp", Json::array({90, 90}));
+  const fs::path out = problem.parent_path().parent_path() / "out";
+  const auto r = RunCli("reproduce --problem " + problem.string() + " --out " + out.string() + " > /dev/null");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json rep = ReadJson(out / "reproduction.json");
+  const Json& claim = ClaimById(rep, "pid_error_4s");
+  EXPECT_TRUE(claim["holds"].get<bool>()) << claim.dump();
+  EXPECT_NEAR(claim["measured"]["e1_4s"].get<double>(), 0.5, 0.1);
+}
+
+TEST(ReproduceTest, AProblemWithoutThePapersControllersWritesNothing) {
+  // Must-show 6: exit 2, one line naming the missing controller, and no output folder.
+  const fs::path problem = ProblemsCopy("reproduce_bad", "/controllers", Json{{"pid", {{"type", "pid"}}}});
+  const fs::path out = problem.parent_path().parent_path() / "out";
+  const auto r = RunCli("reproduce --problem " + problem.string() + " --out " + out.string());
+  testing::ExpectBadInput(r, "controllers.fosmc: missing", out);
+  // A bad key deep inside a paper controller is caught before anything runs, too.
+  const fs::path bad_key = ProblemsCopy("reproduce_bad_key", "/controllers/fosmc/alpha", -1);
+  const auto r2 = RunCli("reproduce --problem " + bad_key.string() + " --out " + out.string());
+  testing::ExpectBadInput(r2, "controllers.fosmc.alpha", out);
+}
+
+}  // namespace
+}  // namespace koopctl
