@@ -7,6 +7,7 @@
 #include "koopctl/core/csv.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/random.hpp"
+#include "koopctl/core/resources.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/io/problem.hpp"
 
@@ -36,9 +37,10 @@ CollectedData CollectData(const model::ManipulatorPlant& plant, ConfigNode& node
   const long samples = node.Integer("samples", std::nullopt, Range::Closed(2, 1e8));
   const double dt = node.Number("sample_time", std::nullopt, Range::Positive());
   const long seed = node.Integer("seed", std::nullopt, Range::NonNegative());
-  KOOPCTL_THROW_UNLESS(static_cast<double>(episodes) * samples <= 5e7,
-                       node.Location() << ": episodes x samples = " << episodes * samples
-                                       << " rows; expected at most 5e7");
+  // Held in memory until written: 6 doubles per sample in the matrices, and the CSV row (8
+  // numbers of at most about 24 bytes with their commas).
+  CheckMemory(static_cast<double>(episodes) * static_cast<double>(samples) * (6 * 8 + 8 * 24), node.Location(),
+              std::to_string(episodes) + " episodes x " + std::to_string(samples) + " samples");
   Box q0{Vec2::Constant(-1), Vec2::Constant(1)}, dq0{Vec2::Zero(), Vec2::Zero()};
   if (node.Optional("initial_state")) {
     ConfigNode x0 = node.Child("initial_state");
@@ -114,9 +116,11 @@ CollectedData CollectData(const model::ManipulatorPlant& plant, ConfigNode& node
 }
 
 Json Collect(const CollectArgs& args) {
+  io::GuardOutputs({args.problem}, {args.out});
   io::LoadOptions load;
   load.build_controllers = false;
   const io::Problem problem = io::LoadProblem(args.problem, args.overrides, load);
+  io::GuardOutputs(io::ProblemFiles(problem), {args.out});
   ConfigNode top(problem.json, problem.source, "");
   KOOPCTL_THROW_UNLESS(top.Has("collect"), problem.source << ": collect: missing; `koopctl collect` needs a collect block");
   ConfigNode node = top.Child("collect");

@@ -30,6 +30,9 @@ Json ModelReport(const koopman::IdentifyResult& result) {
 }
 
 Json Identify(const IdentifyArgs& args) {
+  std::vector<std::filesystem::path> inputs = args.data;
+  inputs.push_back(args.config);
+  io::GuardOutputs(inputs, {args.out});
   const Json config_json = ReadJsonFile(args.config);
   const auto config = koopman::IdentifyConfig::FromJson(config_json, args.config.string());
   const koopman::Trajectories data =
@@ -49,6 +52,9 @@ Json Identify(const IdentifyArgs& args) {
 }
 
 Json Validate(const ValidateArgs& args) {
+  std::vector<std::filesystem::path> inputs = args.data;
+  inputs.push_back(args.model);
+  io::GuardOutputs(inputs, {args.out});
   const Json model_json = ReadJsonFile(args.model);
   const auto model = koopman::KoopmanModel::FromJson(model_json, args.model.string());
   const koopman::Trajectories data =

@@ -301,6 +301,17 @@ Json Plot(const PlotArgs& args) {
   KOOPCTL_THROW_UNLESS(!fs::exists(out) || fs::is_directory(out),
                        args.out.string() << ": --out exists and is not a folder");
   const std::vector<Run> runs = LoadRuns(args.report, report, out);
+  {
+    // Figures may go beside the report (--out its folder), so compare the files plot writes, not
+    // the folder, with the files it reads.
+    std::vector<fs::path> inputs{args.report}, outputs{out / "figures.md"};
+    for (const Run& run : runs) inputs.emplace_back(run.table.source);
+    for (const Figure& f : Figures()) {
+      outputs.push_back(out / (f.name + ".gp"));
+      outputs.push_back(out / (f.name + ".png"));
+    }
+    io::GuardOutputs(inputs, outputs);
+  }
   const std::string source = ScriptPath(args.report, out);
 
   const std::string terminal = report::PngTerminal();

@@ -92,6 +92,7 @@ std::string MetricsTable(const std::vector<std::pair<std::string, const Json*>>&
 }  // namespace
 
 Json Reproduce(const ReproduceArgs& args) {
+  io::GuardOutputs({args.problem}, {args.out});
   SimulateArgs sim_args;
   sim_args.problem = args.problem;
   sim_args.out = args.out;

@@ -1,9 +1,11 @@
 #include <cmath>
+#include <sstream>
 
 #include "koopctl/app/collect.hpp"
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/identify.hpp"
 #include "koopctl/control/controllers/kfosmc.hpp"
+#include "koopctl/core/resources.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/io/trajectory.hpp"
 #include "koopctl/report/metrics.hpp"
@@ -52,11 +54,36 @@ sim::SimResult SimulateModelSpace(control::ModelSpaceKfosmc& law, const io::Prob
 
 }  // namespace
 
+namespace {
+
+// Control samples per trajectory row. Clamped before the conversion: record_period /
+// control_period may exceed every integer.
+long RowStride(const io::Problem& problem) {
+  const auto& sim = problem.simulation;
+  const double per_row = std::min(problem.record_period / sim.control_period, static_cast<double>(sim.samples() + 1));
+  return std::max(1L, static_cast<long>(std::llround(per_row)));
+}
+
+// The trajectory CSVs are held in memory until the outputs are committed: refuse a problem whose
+// rows would not fit before any run starts. A row is at most about 24 bytes per number (shortest
+// round-trip decimals and a comma).
+void CheckTrajectoryMemory(const io::Problem& problem) {
+  const double rows = static_cast<double>(problem.simulation.samples() / RowStride(problem) + 1);
+  double bytes = 0;
+  for (const auto& named : problem.controllers) {
+    bytes += rows * 24.0 * static_cast<double>(9 + named.controller->SignalNames().size());
+  }
+  std::ostringstream what;
+  what << problem.controllers.size() << " trajectories of " << rows << " rows";
+  CheckMemory(bytes, problem.source + ": simulation.record_period", what.str());
+}
+
+}  // namespace
+
 RunOutcome RunController(const io::Problem& problem, io::NamedController& named) {
   auto& controller = *named.controller;
   const auto& sim = problem.simulation;
-  const long stride =
-      std::max(1L, static_cast<long>(std::llround(problem.record_period / sim.control_period)));
+  const long stride = RowStride(problem);
   io::TrajectoryRecorder recorder(controller.SignalNames(), stride);
   report::MetricsAccumulator metrics(problem.error_times);
   const std::vector<sim::Observer> observers{metrics.AsObserver(), recorder.AsObserver()};
@@ -86,16 +113,18 @@ RunOutcome RunController(const io::Problem& problem, io::NamedController& named)
 }
 
 Json Simulate(const SimulateArgs& args) {
+  io::GuardOutputs({args.problem}, {args.out});
   io::OutputSet out;
   // Inline KFOSMC recipes: collect on the simulated plant, identify, and keep both beside the report.
   Json recipes = Json::object();
   io::LoadOptions load;
   load.only = args.controllers;
-  load.build_model = [&](ConfigNode& recipe, const model::ManipulatorPlant& plant) {
+  load.build_model = [&](ConfigNode& recipe, const model::ManipulatorPlant& plant,
+                         const sim::SimOptions& integration) {
     const std::string controller = recipe.path().substr(std::string("controllers.").size(),
                                                         recipe.path().rfind('.') - std::string("controllers.").size());
     ConfigNode collect = recipe.Child("collect");
-    CollectedData data = CollectData(plant, collect, sim::SimOptions{});
+    CollectedData data = CollectData(plant, collect, integration);
     ConfigNode identify = recipe.Child("identify");
     const auto config = koopman::IdentifyConfig::FromJson(identify.json(), identify.Location());
     recipe.Finish();
@@ -107,6 +136,8 @@ Json Simulate(const SimulateArgs& args) {
     return std::make_shared<const koopman::KoopmanModel>(result.model);
   };
   io::Problem problem = io::LoadProblem(args.problem, args.overrides, load);
+  io::GuardOutputs(io::ProblemFiles(problem), {args.out});
+  CheckTrajectoryMemory(problem);
   Json report;
   report["koopctl_version"] = kVersion;
   report["command"] = "simulate";

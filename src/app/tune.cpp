@@ -240,6 +240,7 @@ Json ScenarioTerms(const TuningProblem& t, const TuningProblem::Evaluation& e) {
 }  // namespace
 
 Json Tune(const TuneArgs& args) {
+  io::GuardOutputs({args.problem}, {args.out});
   const TuningProblem t = TuningProblem::Load(args);
   const tune::TuneSummary summary =
       tune::Minimize(t.options(), t.initial(), [&](const std::vector<double>& v) { return t.Evaluate(v).cost; });

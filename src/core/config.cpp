@@ -2,28 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "koopctl/core/error.hpp"
 
 namespace koopctl {
-
-Json ReadJsonFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  KOOPCTL_THROW_UNLESS(in.good(), path.string() << ": cannot open the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  try {
-    return Json::parse(buffer.str());
-  } catch (const Json::parse_error& e) {
-    // nlohmann's message ends with the position; keep it, drop its "[json.exception...]" prefix.
-    std::string what = e.what();
-    const size_t colon = what.find("parse error");
-    KOOPCTL_THROW(path.string() << ": malformed JSON: "
-                                << (colon == std::string::npos ? what : what.substr(colon)));
-  }
-}
 
 int EditDistance(const std::string& a, const std::string& b) {
   std::vector<int> row(b.size() + 1);

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include "koopctl/control/factory.hpp"
 #include "koopctl/core/error.hpp"
+#include "koopctl/core/json_text.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/model/plant_config.hpp"
 #include "koopctl/sim/config.hpp"
@@ -17,12 +19,13 @@ void ApplyOverride(Json& problem, const std::string& assignment) {
                        "--set " << assignment << ": expected path=value, e.g. simulation.control_period=1e-3");
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
-  Json value;
-  try {
-    value = Json::parse(text);
-  } catch (const Json::parse_error&) {
-    value = text;  // a bare word, e.g. plant.coriolis=paper
-  }
+  // Text that starts like a JSON value must be JSON, so that a typo in a number or an array is
+  // reported instead of passed on as a string; anything else is a bare word (plant.coriolis=paper,
+  // reference.file=../ref.csv).
+  const char first = text.empty() ? '\0' : text[0];
+  const bool json = std::string_view("{[\"-0123456789").find(first) != std::string_view::npos ||
+                    text == "true" || text == "false" || text == "null";
+  const Json value = json ? ParseJson(text, "--set " + path) : Json(text);
   Json* node = &problem;
   size_t start = 0;
   while (true) {
@@ -110,8 +113,13 @@ Problem LoadProblemJson(Json json, const std::filesystem::path& path, const Load
                                                       << (near.empty() ? "" : "; did you mean \"" + near + "\"?"));
     }
   }
-  const control::ControllerContext context{p.plant, p.simulation.control_period,
-                                           p.simulation.t_final, p.base_dir, options.build_model};
+  control::ControllerContext context{p.plant, p.simulation.control_period, p.simulation.t_final,
+                                     p.base_dir, nullptr};
+  if (options.build_model) {
+    context.build_model = [&options, &p](ConfigNode& recipe, const model::ManipulatorPlant& plant) {
+      return options.build_model(recipe, plant, p.simulation);
+    };
+  }
   // Only the selected controllers are built: building one may run an inline model recipe.
   for (const auto& name : selected) {
     ConfigNode spec = controllers.Child(name);
@@ -119,6 +127,24 @@ Problem LoadProblemJson(Json json, const std::filesystem::path& path, const Load
   }
   top.Finish();
   return p;
+}
+
+std::vector<std::filesystem::path> ProblemFiles(const Problem& problem) {
+  std::vector<std::filesystem::path> files{problem.source};
+  const Json& json = problem.json;
+  if (json.contains("reference") && json["reference"].is_object() && json["reference"].contains("file") &&
+      json["reference"]["file"].is_string()) {
+    files.push_back(problem.base_dir / json["reference"]["file"].get<std::string>());
+  }
+  if (json.contains("controllers") && json["controllers"].is_object()) {
+    for (const auto& item : json["controllers"].items()) {
+      const Json& block = item.value();
+      if (block.is_object() && block.contains("model") && block["model"].is_string()) {
+        files.push_back(problem.base_dir / block["model"].get<std::string>());
+      }
+    }
+  }
+  return files;
 }
 
 }  // namespace koopctl::io

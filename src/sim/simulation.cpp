@@ -8,6 +8,14 @@
 #include "koopctl/sim/integrators.hpp"
 
 namespace koopctl::sim {
+namespace {
+
+// Step counts are kept in `long` and loop indices are converted to double (t_k = k T): below 2^53
+// both are exact.
+constexpr double kMaxCountableSteps = 9007199254740992.0;  // 2^53
+constexpr double kMaxSubsteps = 2147483647.0;              // substeps() returns int
+
+}  // namespace
 
 long SimOptions::samples() const {
   const double ratio = t_final / control_period;
@@ -33,8 +41,15 @@ void SimOptions::Validate(const std::string& where) const {
   positive(max_velocity, "max_velocity");
   KOOPCTL_THROW_UNLESS(control_period <= t_final, where << ".control_period: expected at most t_final = "
                                                       << t_final << ", got " << control_period);
-  const double steps = static_cast<double>(samples()) *
-                       (integrator == Integrator::kRk4 ? substeps() : 1);
+  // Counted in double before anything is converted to an integer: t_final / control_period can
+  // exceed every integer type (control_period = 1e-300), and the cast would then be undefined.
+  const double samples = std::ceil(t_final / control_period - 1e-9);
+  const double substeps = integrator == Integrator::kRk4 ? std::max(1.0, std::ceil(control_period / max_step - 1e-9)) : 1;
+  const double steps = samples * substeps;
+  KOOPCTL_THROW_UNLESS(std::isfinite(steps) && steps <= kMaxCountableSteps && substeps <= kMaxSubsteps,
+                       where << ".control_period: t_final = " << t_final << " s at control_period = "
+                             << control_period << " s (max_step = " << max_step << " s) is " << steps
+                             << " integration steps, too many to count; expected at most " << kMaxCountableSteps);
   KOOPCTL_THROW_UNLESS(steps <= max_steps,
                        where << ": t_final = " << t_final << " s at control_period = "
                                                 << control_period << " s would take " << steps
@@ -72,7 +87,10 @@ SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& co
   x << x0.q, x0.dq;
   SimResult result;
   DormandPrinceState dopri;
-  const DormandPrinceOptions dopri_options{options.rtol, options.atol, 1e-12, 100'000'000};
+  // simulation.max_steps caps the adaptive integrator too (Validate() could only count one step
+  // per control period); running out ends the run as diverged, with the reason.
+  const DormandPrinceOptions dopri_options{options.rtol, options.atol, 1e-12,
+                                           static_cast<long>(std::min(options.max_steps, kMaxCountableSteps))};
 
   // Most runs have no disturbance: skip its virtual call at every RK4 stage (Eval would return 0).
   const bool disturbed = dynamic_cast<const NoDisturbance*>(&disturbance) == nullptr;
@@ -118,7 +136,9 @@ SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& co
     const bool finite = x.allFinite();
     if (!step_ok || !finite || x.tail<2>().cwiseAbs().maxCoeff() > options.max_velocity) {
       std::ostringstream why;
-      if (!step_ok) {
+      if (!step_ok && dopri.steps >= dopri_options.max_steps) {
+        why << "Dormand-Prince used up simulation.max_steps = " << options.max_steps << " steps";
+      } else if (!step_ok) {
         why << "adaptive step size collapsed";
       } else if (!finite) {
         why << "state became non-finite";

@@ -80,6 +80,46 @@ TEST(SimulationTest, RefusesARunThatWouldTakeTooManySteps) {
   EXPECT_THROW(o.Validate(), InputError);
 }
 
+TEST(SimulationTest, RefusesAPeriodWhoseStepCountOverflows) {
+  // 20 s / 1e-300 s = 2e301 samples: no integer holds that, so the count must be refused before
+  // it is converted (it used to wrap and run zero steps, reporting ok).
+  SimOptions o;
+  o.control_period = 1e-300;
+  o.max_steps = 1e300;  // even a user who lifts max_steps cannot ask for an uncountable run
+  try {
+    o.Validate();
+    FAIL() << "accepted control_period = 1e-300";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("simulation.control_period"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("too many to count"), std::string::npos) << e.what();
+  }
+  // The same through the RK4 substep count: 1 s periods of 1e-300 s substeps.
+  o.t_final = 1;
+  o.control_period = 1;
+  o.max_step = 1e-300;
+  EXPECT_THROW(o.Validate(), InputError);
+}
+
+TEST(SimulationTest, MaxStepsCapsDormandPrince) {
+  const model::TwoLinkArm arm;
+  control::ZeroTorque c;
+  SimOptions o;
+  o.t_final = 2;
+  o.control_period = 0.1;  // 20 control periods
+  o.integrator = Integrator::kDormandPrince;
+  o.rtol = o.atol = 1e-12;
+  const InitialState x0{Vec2(1.0, 0.5), Vec2::Zero()};
+  const auto free = Simulate(arm, c, ConstantReference(Vec2::Zero()), NoDisturbance(), x0, o, {});
+  ASSERT_EQ(free.status, SimStatus::kOk) << free.message;
+  // A swinging arm at 1e-12 needs many steps per 0.1 s period.
+  ASSERT_GT(free.integrator_steps, 100);
+  o.max_steps = static_cast<double>(free.integrator_steps / 2);
+  const auto capped = Simulate(arm, c, ConstantReference(Vec2::Zero()), NoDisturbance(), x0, o, {});
+  EXPECT_EQ(capped.status, SimStatus::kDiverged);
+  EXPECT_LE(capped.integrator_steps, free.integrator_steps / 2);
+  EXPECT_NE(capped.message.find("max_steps"), std::string::npos) << capped.message;
+}
+
 TEST(SimulationTest, Rk4AndDormandPrinceAgree) {
   const model::TwoLinkArm arm;
   control::ZeroTorque c;

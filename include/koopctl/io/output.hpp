@@ -1,9 +1,20 @@
 #pragma once
-// Atomic outputs. A command stages every file it writes in an OutputSet; nothing appears at the
-// destination until Commit(), which writes each file to a temporary name in the destination
-// folder (same file system), flushes it, then renames all of them into place. A command that
-// fails before Commit() leaves no output, and an interrupted write never leaves a truncated file
-// under the final name.
+// Outputs that never destroy input and never appear half-written.
+//
+// GuardOutputs: every command calls it before it does any work, with the files it reads and the
+// paths it will write. An output that is one of the inputs, or a folder that contains one, is
+// refused (InputError, exit 2): `identify d.csv --out d.csv` would otherwise replace the training
+// data with the model. Paths are compared as real paths (std::filesystem::weakly_canonical), so
+// symlinks, `..` and `./` count; existing files are also compared by identity (hard links).
+//
+// OutputSet: a command stages every file it writes; nothing appears at the destination until
+// Commit(), which writes each file to a hidden temporary name in the destination folder (same
+// file system), flushes and fsyncs it, then renames all of them into place, in the order they were
+// added (commands add their index file, e.g. report.json, last). rename(2) replaces a file
+// atomically, so a process killed at any moment (even SIGKILL) leaves every destination file
+// whole: old or new. A kill between two renames can leave some files new and later ones old; a
+// kill during a write can leave a hidden `.NAME.koopctl-tmp-PID` file behind, never a truncated
+// NAME.
 
 #include <filesystem>
 #include <string>
@@ -12,6 +23,12 @@
 #include "koopctl/core/config.hpp"
 
 namespace koopctl::io {
+
+/// Throws InputError naming both paths if an output is one of the inputs or a folder containing
+/// one. `outputs` are files or folders (for a folder output, pass the folder). Call it before
+/// reading anything expensive, and again when more inputs become known (files a problem refers to).
+void GuardOutputs(const std::vector<std::filesystem::path>& inputs,
+                  const std::vector<std::filesystem::path>& outputs);
 
 class OutputSet {
  public:

@@ -49,11 +49,18 @@ struct LoadOptions {
   /// Controllers to run, by name, in that order; empty = all. An unknown name is an error
   /// listing the available ones. Only the selected controllers are built (and validated).
   std::vector<std::string> only;
-  /// Builds inline KFOSMC model recipes (control::ControllerContext::build_model).
-  decltype(control::ControllerContext::build_model) build_model;
+  /// Builds inline KFOSMC model recipes (control::ControllerContext::build_model), given the
+  /// problem's simulation options so that a recipe collects with the problem's integrator.
+  std::function<std::shared_ptr<const koopman::KoopmanModel>(
+      ConfigNode& recipe, const model::ManipulatorPlant& plant, const sim::SimOptions& integration)>
+      build_model;
   /// False: read everything but the controllers (for `collect`).
   bool build_controllers = true;
 };
+
+/// The files a problem reads: the problem itself, a piecewise-linear reference's `file`, and
+/// model files named by controllers (for io::GuardOutputs).
+std::vector<std::filesystem::path> ProblemFiles(const Problem& problem);
 
 /// Loads, overrides and validates.
 Problem LoadProblem(const std::filesystem::path& path, const std::vector<std::string>& overrides,

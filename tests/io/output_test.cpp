@@ -1,0 +1,105 @@
+// io::GuardOutputs (no output may be or contain an input, compared as real paths) and
+// io::OutputSet (atomic commit).
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "koopctl/core/error.hpp"
+#include "koopctl/io/output.hpp"
+
+namespace koopctl::io {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path Scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("koopctl_output_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "sub");
+  std::ofstream(dir / "sub" / "data.csv") << "t\n0\n";
+  return dir;
+}
+
+bool Refused(const std::vector<fs::path>& inputs, const std::vector<fs::path>& outputs) {
+  try {
+    GuardOutputs(inputs, outputs);
+  } catch (const InputError&) {
+    return true;
+  }
+  return false;
+}
+
+TEST(GuardOutputsTest, RefusesAnOutputThatIsAnInputUnderAnySpelling) {
+  const fs::path dir = Scratch("same");
+  const fs::path data = dir / "sub" / "data.csv";
+  EXPECT_TRUE(Refused({data}, {data}));
+  EXPECT_TRUE(Refused({data}, {dir / "sub" / "." / "data.csv"}));
+  EXPECT_TRUE(Refused({data}, {dir / "sub" / ".." / "sub" / "data.csv"}));
+  fs::create_symlink(dir / "sub", dir / "link");
+  EXPECT_TRUE(Refused({data}, {dir / "link" / "data.csv"}));
+  fs::create_hard_link(data, dir / "hard.csv");
+  EXPECT_TRUE(Refused({data}, {dir / "hard.csv"}));
+  fs::remove_all(dir);
+}
+
+TEST(GuardOutputsTest, RefusesAFolderThatContainsAnInput) {
+  const fs::path dir = Scratch("folder");
+  const fs::path data = dir / "sub" / "data.csv";
+  EXPECT_TRUE(Refused({data}, {dir / "sub"}));
+  EXPECT_TRUE(Refused({data}, {dir / "sub/"}));
+  EXPECT_TRUE(Refused({data}, {dir}));
+  fs::create_symlink(dir / "sub", dir / "link");
+  EXPECT_TRUE(Refused({dir / "link" / "data.csv"}, {dir / "sub"}));
+  try {
+    GuardOutputs({data}, {dir / "sub"});
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("--out " + (dir / "sub").string() + ": contains the input " + data.string()), std::string::npos) << m;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(GuardOutputsTest, AcceptsOutputsBesideOrBelowTheInputs) {
+  const fs::path dir = Scratch("accept");
+  const fs::path data = dir / "sub" / "data.csv";
+  EXPECT_FALSE(Refused({data}, {dir / "sub" / "model.json"}));
+  EXPECT_FALSE(Refused({data}, {dir / "sub" / "out"}));
+  EXPECT_FALSE(Refused({data}, {dir / "su"}));        // a prefix of the name, not a parent folder
+  EXPECT_FALSE(Refused({data}, {dir / "sub2"}));
+  EXPECT_FALSE(Refused({data}, {dir / "new" / "x"}));  // does not exist yet
+  fs::remove_all(dir);
+}
+
+TEST(OutputSetTest, CommitReplacesFilesWholeAndLeavesNoTemporaries) {
+  const fs::path dir = Scratch("commit");
+  std::ofstream(dir / "a.txt") << "old";
+  OutputSet out;
+  out.Add(dir / "a.txt", "new");
+  out.Add(dir / "deeper" / "b.txt", "bee");
+  out.Commit();
+  std::ifstream a(dir / "a.txt"), b(dir / "deeper" / "b.txt");
+  std::string sa, sb;
+  a >> sa;
+  b >> sb;
+  EXPECT_EQ(sa, "new");
+  EXPECT_EQ(sb, "bee");
+  int entries = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) entries += e.path().filename().string()[0] == '.';
+  EXPECT_EQ(entries, 0);
+  fs::remove_all(dir);
+}
+
+TEST(OutputSetTest, NothingAppearsBeforeCommit) {
+  const fs::path dir = Scratch("nothing");
+  {
+    OutputSet out;
+    out.Add(dir / "never.txt", "x");
+  }
+  EXPECT_FALSE(fs::exists(dir / "never.txt"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace koopctl::io
