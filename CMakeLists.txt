@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(koopctl VERSION 0.1.0 DESCRIPTION "Data-driven control workbench for robot manipulators" LANGUAGES CXX)
+project(koopctl VERSION 0.2.0 DESCRIPTION "Data-driven control workbench for robot manipulators" LANGUAGES CXX)
 
 option(KOOPCTL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(KOOPCTL_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
@@ -22,10 +22,16 @@ target_compile_options(koopctl_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 add_library(koopctl)
 add_library(koopctl::koopctl ALIAS koopctl)
 target_compile_features(koopctl PUBLIC cxx_std_20)
-target_include_directories(koopctl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+include(GNUInstallDirs)
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/koopctl/version.hpp @ONLY)
+target_include_directories(koopctl PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The warnings target is a build-time policy, not part of the installed interface.
 target_link_libraries(koopctl
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE Ceres::ceres NLopt::nlopt koopctl_warnings)
+  PRIVATE Ceres::ceres NLopt::nlopt $<BUILD_INTERFACE:koopctl_warnings>)
 set(KOOPCTL_MODULES core model fractional koopman control sim report io tune app)
 foreach(module IN LISTS KOOPCTL_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/sources.cmake)
@@ -36,6 +42,8 @@ endforeach()
 add_executable(koopctl_cli src/cli/main.cpp)
 set_target_properties(koopctl_cli PROPERTIES OUTPUT_NAME koopctl)
 target_link_libraries(koopctl_cli PRIVATE koopctl::koopctl CLI11::CLI11 koopctl_warnings)
+
+include(cmake/install.cmake)
 
 if(KOOPCTL_BUILD_TESTS)
   enable_testing()

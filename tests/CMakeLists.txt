@@ -16,6 +16,12 @@ foreach(module IN LISTS KOOPCTL_MODULES ITEMS cli)
   endif()
 endforeach()
 
+# Off in builds whose flags a plain downstream project cannot link against (sanitizers).
+option(KOOPCTL_TEST_PACKAGE "Test the installed CMake package with a downstream project" ON)
+if(KOOPCTL_TEST_PACKAGE)
+  add_subdirectory(package)
+endif()
+
 if(KOOPCTL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
