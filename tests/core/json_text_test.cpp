@@ -33,7 +33,9 @@ TEST(ParseJsonTest, AcceptsTheDeepestAllowedNesting) {
 
 TEST(ParseJsonTest, RefusesDeeperNestingWithItsPosition) {
   // Line 2: the first bracket past the limit is the 65th, at column 65.
-  const std::string m = Message("\n" + Nested(kMaxJsonDepth + 1));
+  std::string text = "\n";
+  text += Nested(kMaxJsonDepth + 1);
+  const std::string m = Message(text);
   EXPECT_NE(m.find("in.json: line 2, column " + std::to_string(kMaxJsonDepth + 1) + ": JSON nested deeper than"),
             std::string::npos)
       << m;
