@@ -13,6 +13,9 @@ find_package(Ceres 2.1 REQUIRED)
 find_package(NLopt 2.7 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+# libmatio (MATLAB .mat files) ships a pkg-config file, no CMake package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
 # Warnings live on an interface target so that every koopctl target gets the same set.
 add_library(koopctl_warnings INTERFACE)
@@ -31,7 +34,7 @@ target_include_directories(koopctl PUBLIC
 # The warnings target is a build-time policy, not part of the installed interface.
 target_link_libraries(koopctl
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE Ceres::ceres NLopt::nlopt $<BUILD_INTERFACE:koopctl_warnings>)
+  PRIVATE Ceres::ceres NLopt::nlopt PkgConfig::MATIO $<BUILD_INTERFACE:koopctl_warnings>)
 set(KOOPCTL_MODULES core model fractional koopman control sim report io tune app)
 foreach(module IN LISTS KOOPCTL_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/sources.cmake)

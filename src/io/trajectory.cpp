@@ -1,6 +1,7 @@
 #include "koopctl/io/trajectory.hpp"
 
 #include "koopctl/core/csv.hpp"
+#include "koopctl/io/data_table.hpp"
 #include "koopctl/core/error.hpp"
 
 #include <cmath>
@@ -49,7 +50,7 @@ koopman::Trajectories ReadTrajectories(const std::vector<std::filesystem::path>&
   out.input_names = input_names;
   std::string dt_source;
   for (const auto& file : files) {
-    const CsvTable table = ReadCsv(file);
+    const CsvTable table = ReadDataTable(file);
     out.source += (out.source.empty() ? "" : ", ") + table.source;
     const auto& t = table.columns[table.Column("t")];
     std::vector<const std::vector<double>*> state_cols, input_cols;

@@ -1,0 +1,3 @@
+koopctl_add_test(io
+  ${CMAKE_CURRENT_SOURCE_DIR}/data_table_test.cpp)
+target_link_libraries(io_test PRIVATE PkgConfig::MATIO)
