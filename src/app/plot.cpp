@@ -341,6 +341,17 @@ Json Plot(const PlotArgs& args) {
   const Json report = ReadJsonFile(args.report);
   const fs::path out = OutputFolder(args.out);
   const std::vector<Run> runs = LoadRuns(args.report, report, out);
+  {
+    // Figures may go beside the report (--out its folder), so compare the files plot writes, not
+    // the folder, with the files it reads.
+    std::vector<fs::path> inputs{args.report}, outputs{out / "figures.md"};
+    for (const Run& run : runs) inputs.emplace_back(run.table.source);
+    for (const Figure& f : Figures()) {
+      outputs.push_back(out / (f.name + ".gp"));
+      outputs.push_back(out / (f.name + ".png"));
+    }
+    io::GuardOutputs(inputs, outputs);
+  }
   const std::string source = ScriptPath(args.report, out);
 
   const std::string terminal = report::PngTerminal();

@@ -52,10 +52,12 @@ Inputs CheckInputs(const ReproduceArgs& args) {
             Beside(args.problem, args.identify, "arm_identify.json"), "acceleration"};
   KOOPCTL_THROW_UNLESS(!fs::exists(in.out) || fs::is_directory(in.out),
                        in.out.string() << ": --out exists and is not a folder");
+  io::GuardOutputs({in.problem, in.mismatch, in.collect, in.identify}, {in.out});
   RequireControllers(in.problem, kPaperControllers);
   io::LoadOptions load;
   load.only = {"pid", "fosmc", "kfosmc_model_space"};  // kfosmc's inline recipe is checked as it runs, below
   const io::Problem paper = io::LoadProblem(in.problem, {}, load);
+  io::GuardOutputs(io::ProblemFiles(paper), {in.out});
   if (paper.json["controllers"]["pid"].value("output", "torque") == "acceleration") in.pid_other_output = "torque";
   RequireControllers(in.mismatch, {"fosmc", "kfosmc"});
   load.only = {"fosmc"};
