@@ -148,30 +148,52 @@ std::vector<double> Values(const Figure& f, const Run& run, bool reference = fal
 }
 
 // A y range fitted to the completed runs, only when a diverged run leaves it: gnuplot's autoscale
-// reads better otherwise, but would flatten every other curve under a blow-up.
-std::optional<std::pair<double, double>> FittedRange(const Figure& f, const std::vector<const Run*>& runs) {
+// reads better otherwise, but would flatten every other curve under a blow-up. Likewise when the
+// first kInitialWindow seconds (a sliding-mode law's kick at t = 0) reach more than kSpikeFactor
+// times beyond the rest: the range then fits t >= kInitialWindow and the caption says so.
+constexpr double kInitialWindow = 0.05, kSpikeFactor = 5;
+
+struct FittedY {
   double lo = 0, hi = 0;
-  bool any = false;
-  const auto extend = [&](const std::vector<double>& v) {
-    const auto [mn, mx] = std::minmax_element(v.begin(), v.end());
-    lo = any ? std::min(lo, *mn) : *mn;
-    hi = any ? std::max(hi, *mx) : *mx;
-    any = true;
+  bool initial_spike = false;  ///< fitted to t >= kInitialWindow
+  double spike = 0;            ///< the largest |y| left out
+};
+
+std::optional<FittedY> FittedRange(const Figure& f, const std::vector<const Run*>& runs) {
+  double lo = 0, hi = 0, lo_all = 0, hi_all = 0, early = 0;
+  bool any = false, any_all = false;
+  const auto extend = [&](const std::vector<double>& v, const std::vector<double>& t) {
+    for (size_t k = 0; k < v.size(); ++k) {
+      lo_all = any_all ? std::min(lo_all, v[k]) : v[k];
+      hi_all = any_all ? std::max(hi_all, v[k]) : v[k];
+      any_all = true;
+      if (t[k] - t.front() < kInitialWindow) {
+        early = std::max(early, std::abs(v[k]));
+        continue;
+      }
+      lo = any ? std::min(lo, v[k]) : v[k];
+      hi = any ? std::max(hi, v[k]) : v[k];
+      any = true;
+    }
   };
   for (const Run* run : runs) {
     if (run->diverged) continue;
-    extend(Values(f, *run));
-    if (f.kind == Kind::kTracking) extend(Values(f, *run, true));
+    extend(Values(f, *run), run->Col("t"));
+    if (f.kind == Kind::kTracking) extend(Values(f, *run, true), run->Col("t"));
   }
-  if (!any) return std::nullopt;
+  if (!any_all) return std::nullopt;
+  if (!any) lo = lo_all, hi = hi_all;
   bool escapes = false;
   for (const Run* run : runs) {
     if (!run->diverged) continue;
     for (double v : Values(f, *run)) escapes = escapes || v < lo || v > hi;
   }
-  if (!escapes) return std::nullopt;
+  const double scale = std::max(std::abs(lo), std::abs(hi));
+  const bool spike = scale > 0 && early > kSpikeFactor * scale;
+  if (!escapes && !spike) return std::nullopt;
+  if (!spike) lo = lo_all, hi = hi_all;
   const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(1.0, std::abs(hi)) * 0.1;
-  return std::make_pair(lo - pad, hi + pad);
+  return FittedY{lo - pad, hi + pad, spike, early};
 }
 
 struct Rendered {
@@ -203,7 +225,7 @@ Rendered Draw(const Figure& f, const std::vector<const Run*>& runs, const std::v
     << "set grid\n"
     << "set key below center horizontal Left reverse spacing 1.1 width 2\n";
   if (t1 > t0) s << "set xrange [" << FormatDouble(t0) << ":" << FormatDouble(t1) << "]\n";
-  if (range) s << "set yrange [" << FormatDouble(range->first) << ":" << FormatDouble(range->second) << "]\n";
+  if (range) s << "set yrange [" << FormatDouble(range->lo) << ":" << FormatDouble(range->hi) << "]\n";
   for (const Run* run : runs) {
     if (!run->diverged) continue;
     s << "set arrow from " << FormatDouble(run->t_end) << ", graph 0 to " << FormatDouble(run->t_end)
@@ -240,7 +262,12 @@ Rendered Draw(const Figure& f, const std::vector<const Run*>& runs, const std::v
                    ? " For model-space runs the curve is the linear model's input u (acceleration level), not a torque."
                    : " Model-space runs show the linear Koopman model's state, not the arm.";
   }
-  if (range) caption += " The y range is fitted to the runs that completed.";
+  if (range && range->initial_spike) {
+    caption += " The y range is fitted to t >= " + Short(kInitialWindow) + " s: the first samples reach |" + f.column +
+               "| = " + Short(range->spike) + " (the sliding-mode law's kick at t = 0).";
+  } else if (range) {
+    caption += " The y range is fitted to the runs that completed.";
+  }
   return {s.str(), caption};
 }
 
