@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake
   libeigen3-dev libceres-dev libsuitesparse-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev
+  libtbb-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
 )

@@ -80,6 +80,9 @@ int main(int argc, char** argv) {
   tun->add_option("--controller", tune.controller, "The controller to tune")->required();
   auto* tune_budget_opt = tun->add_option("--budget", tune_budget, "Maximum objective evaluations")->check(CLI::Range(1L, 100000000L));
   auto* tune_seed_opt = tun->add_option("--seed", tune_seed, "Seed of the stochastic algorithms (nlopt::srand)");
+  int tune_threads = 0;
+  auto* tune_threads_opt = tun->add_option("--threads", tune_threads, "Worker threads (default: the core count; results are identical for every count)")->check(CLI::Range(1, 4096));
+  tun->add_flag("--quiet", tune.quiet, "No progress line on the terminal");
   tun->add_option("--set", tune.overrides, "Override a problem key: path=value (value as JSON)");
   tun->add_option("--out", tune.out, "Output folder")->required();
 
@@ -107,9 +110,11 @@ int main(int argc, char** argv) {
     } else if (*tun) {
       if (*tune_budget_opt) tune.budget = tune_budget;
       if (*tune_seed_opt) tune.seed = tune_seed;
+      if (*tune_threads_opt) tune.threads = tune_threads;
       const auto result = koopctl::app::Tune(tune);
       std::cout << "koopctl tune: " << result["status"].get<std::string>() << " after " << result["evaluations"]
-                << " evaluations, cost " << result["initial"]["cost"] << " -> " << result["best"]["cost"] << "\n";
+                << " evaluations, cost " << result["initial"]["cost"] << " -> " << result["best"]["cost"]
+                << (result["feasible"].get<bool>() ? "" : " (infeasible: no point met the constraints)") << "\n";
     }
   } catch (const koopctl::InputError& e) {
     std::cerr << e.what() << "\n";

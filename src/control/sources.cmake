@@ -1,4 +1,5 @@
 target_sources(koopctl PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/controller.cpp
   ${CMAKE_CURRENT_LIST_DIR}/factory.cpp
   ${CMAKE_CURRENT_LIST_DIR}/controllers/excitation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/controllers/fosmc.cpp

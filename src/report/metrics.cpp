@@ -19,16 +19,26 @@ Json Metrics::ToJson() const {
   j["effort"] = Pair(effort);
   j["max_abs_torque"] = Pair(max_abs_torque);
   j["torque_variation"] = Pair(torque_variation);
-  j["time_saturated"] = Pair(time_saturated);
+  j["max_abs_commanded_torque"] = Pair(max_abs_commanded_torque);
+  j["saturation_time"] = Pair(saturation_time);
+  j["time_saturated"] = Pair(saturation_time);  // the key's first name, kept for older readers
   Json at = Json::object();
   for (const auto& [t, e] : error_at) at[FormatDouble(t)] = Pair(e);
   j["error_at"] = at;
+  if (!max_abs_error_after.empty()) {
+    Json after = Json::object();
+    for (const auto& [t, e] : max_abs_error_after) after[FormatDouble(t)] = Pair(e);
+    j["max_abs_error_after"] = after;
+  }
   j["duration"] = duration;
   return j;
 }
 
-MetricsAccumulator::MetricsAccumulator(std::vector<double> error_times)
-    : error_times_(std::move(error_times)) {}
+MetricsAccumulator::MetricsAccumulator(std::vector<double> error_times,
+                                       std::vector<double> error_after_times)
+    : error_times_(std::move(error_times)), error_after_times_(std::move(error_after_times)) {
+  for (double t : error_after_times_) m_.max_abs_error_after[t] = Vec2::Zero();
+}
 
 void MetricsAccumulator::Add(const sim::Sample& s) {
   const Vec2 e = s.ref.q - s.q;
@@ -41,7 +51,7 @@ void MetricsAccumulator::Add(const sim::Sample& s) {
     m_.ise += 0.5 * dt * (e.cwiseAbs2() + e_prev_.cwiseAbs2());
     m_.itae += 0.5 * dt * (s.t * abs_e + t_prev_ * abs_prev);
     m_.effort += dt * tau_prev_.cwiseAbs2();  // τ_k-1 was held over [t_k-1, t_k)
-    m_.time_saturated += dt * saturated_mask_prev_;
+    m_.saturation_time += dt * saturated_mask_prev_;
     m_.torque_variation += (s.tau - tau_prev_).cwiseAbs();
     for (double te : error_times_) {
       if (te > t_prev_ && te <= s.t) {
@@ -57,6 +67,13 @@ void MetricsAccumulator::Add(const sim::Sample& s) {
   }
   m_.max_abs_error = m_.max_abs_error.cwiseMax(abs_e);
   m_.max_abs_torque = m_.max_abs_torque.cwiseMax(s.tau.cwiseAbs());
+  m_.max_abs_commanded_torque = m_.max_abs_commanded_torque.cwiseMax(s.tau_command.cwiseAbs());
+  for (double ta : error_after_times_) {
+    if (s.t >= ta) {
+      Vec2& worst = m_.max_abs_error_after[ta];
+      worst = worst.cwiseMax(abs_e);
+    }
+  }
   started_ = true;
   t_prev_ = s.t;
   e_prev_ = e;

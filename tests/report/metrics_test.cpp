@@ -34,7 +34,8 @@ TEST(MetricsTest, IntegralsMatchTheirAnalyticValues) {
   EXPECT_NEAR(m.effort[1], std::numbers::pi, 1e-12);
   EXPECT_EQ(m.max_abs_torque, Vec2(2, 1));
   EXPECT_EQ(m.torque_variation, Vec2(0, 0));
-  EXPECT_EQ(m.time_saturated, Vec2(0, 0));
+  EXPECT_EQ(m.saturation_time, Vec2(0, 0));
+  EXPECT_EQ(m.max_abs_commanded_torque, Vec2(2, 1));  // never clipped: the applied torque
   // error_at: interpolated at π/2 (a sample here); 10 s was never reached, so it is absent.
   ASSERT_EQ(m.error_at.count(std::numbers::pi / 2), 1u);
   EXPECT_NEAR(m.error_at.at(std::numbers::pi / 2)[0], 1.0, 1e-12);
@@ -59,14 +60,45 @@ TEST(MetricsTest, SaturationAndVariation) {
   }
   const Metrics m = acc.Result();
   EXPECT_EQ(m.torque_variation, Vec2(5, 0));  // |3-1| + 0 + |0-3|
-  EXPECT_EQ(m.time_saturated, Vec2(1.0, 0));  // two held intervals of 0.5 s
+  EXPECT_EQ(m.saturation_time, Vec2(1.0, 0));  // two held intervals of 0.5 s
+  EXPECT_EQ(m.max_abs_commanded_torque, Vec2(5, 0));  // the command, not the clipped 3
+  EXPECT_EQ(m.max_abs_torque, Vec2(3, 0));
   EXPECT_EQ(m.effort, Vec2(0.5 * (1 + 9 + 9), 0));
+}
+
+TEST(MetricsTest, SaturationAtTheLastSampleIsNotHeld) {
+  // The final sample ends the run: its torque is never held, so a clip there adds no time.
+  MetricsAccumulator acc(std::vector<double>{});
+  acc.Add({0.0, Vec2::Zero(), Vec2::Zero(), Vec2(1, 1), Vec2(1, 1), {Vec2::Zero(), Vec2::Zero(), Vec2::Zero()}, {}});
+  acc.Add({0.1, Vec2::Zero(), Vec2::Zero(), Vec2(1, 1), Vec2(9, -9), {Vec2::Zero(), Vec2::Zero(), Vec2::Zero()}, {}});
+  const Metrics m = acc.Result();
+  EXPECT_EQ(m.saturation_time, Vec2(0, 0));
+  EXPECT_EQ(m.max_abs_commanded_torque, Vec2(9, 9));
+}
+
+TEST(MetricsTest, MaxErrorAfterATime) {
+  // e(t) = (sin t, 0) on [0, π]: after t = 2 the largest |e| is sin 2 (sin falls past π/2);
+  // after 1 it is the peak 1, at the sample t = π/2; a time never reached keeps 0.
+  MetricsAccumulator acc({}, {1.0, 2.0, 10.0});
+  const long n = 2000;
+  for (long k = 0; k <= n; ++k) {
+    const double t = std::numbers::pi * k / n;
+    acc.Add({t, Vec2::Zero(), Vec2::Zero(), Vec2::Zero(), Vec2::Zero(), {Vec2(std::sin(t), 0), Vec2::Zero(), Vec2::Zero()}, {}});
+  }
+  const Metrics m = acc.Result();
+  // The first sample at or after t = 2 lies within π/2000 of it: |sin' | <= 1 bounds the gap.
+  EXPECT_NEAR(m.max_abs_error_after.at(2.0)[0], std::sin(2.0), std::numbers::pi / n);
+  EXPECT_LE(m.max_abs_error_after.at(2.0)[0], std::sin(2.0));
+  EXPECT_NEAR(m.max_abs_error_after.at(1.0)[0], 1.0, 1e-12);
+  EXPECT_EQ(m.max_abs_error_after.at(10.0), Vec2(0, 0));
+  EXPECT_TRUE(m.ToJson()["max_abs_error_after"].contains("2"));
 }
 
 TEST(MetricsTest, JsonUsesTheContractKeys) {
   const Json j = SineErrorMetrics(10).ToJson();
   for (const char* key : {"iae", "ise", "itae", "rmse", "max_abs_error", "effort", "max_abs_torque",
-                          "torque_variation", "error_at"}) {
+                          "torque_variation", "error_at", "max_abs_commanded_torque", "saturation_time",
+                          "time_saturated"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["iae"].size(), 2u);

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "koopctl/app/commands.hpp"
-#include "koopctl/app/tune.hpp"
+#include "koopctl/tune/evaluator.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/io/problem.hpp"
 #include "koopctl/tune/cost.hpp"
@@ -44,10 +44,9 @@ TEST(Cost, DefaultsAndUnknownKey) {
 TEST(Cost, TermsEqualTheRunMetrics) {
   // ITAE and a chattering weight, so that every term is exercised.
   const std::vector<std::string> cost = {"cost.tracking=itae", "cost.w_effort=2e-4", "cost.w_variation=0.01"};
-  app::TuneArgs args{kProblem, "pid", std::nullopt, std::nullopt, cost, "unused"};
-  const app::TuningProblem t = app::TuningProblem::Load(args);
+  const tune::TuningProblem t = tune::TuningProblem::Load({kProblem, "pid", std::nullopt, std::nullopt, cost});
   const std::vector<double> gains{55.5, 3.25, 12.0};
-  const app::TuningProblem::Evaluation e = t.Evaluate(gains);
+  const tune::TuningProblem::Evaluation e = t.Evaluate(gains);
 
   std::vector<std::string> overrides = cost;
   overrides.insert(overrides.end(), {"controllers.pid.kp=[55.5,55.5]", "controllers.pid.ki=[3.25,3.25]",
@@ -70,8 +69,8 @@ TEST(Cost, TermsEqualTheRunMetrics) {
 TEST(Cost, ScenariosAreWeightedAndSummed) {
   const std::vector<std::string> set = {
       R"(scenarios=[{"name":"nominal"},{"name":"payload","weight":0.5,"set":["plant.m2=1.5"]}])"};
-  const app::TuningProblem t = app::TuningProblem::Load({kProblem, "pid", std::nullopt, std::nullopt, set, "unused"});
-  const app::TuningProblem::Evaluation e = t.Evaluate(t.initial());
+  const tune::TuningProblem t = tune::TuningProblem::Load({kProblem, "pid", std::nullopt, std::nullopt, set});
+  const tune::TuningProblem::Evaluation e = t.Evaluate(t.initial());
   ASSERT_EQ(e.scenarios.size(), 2u);
   const Json nominal = RunPid({}), payload = RunPid({"plant.m2=1.5"});
   const double j0 = Sum(nominal["metrics"]["ise"]) + 1e-4 * Sum(nominal["metrics"]["effort"]);
@@ -98,8 +97,8 @@ TEST(Cost, DivergingScenarioIsAResultNotACrash) {
   const std::vector<std::string> set = {
       R"(scenarios=[{"name":"fine"},{"name":"coarse","set":["simulation.control_period=1e-3"]}])",
       "tuning.fosmc.set=[\"simulation.control_period=1e-4\",\"simulation.t_final=2\"]"};
-  const app::TuningProblem t = app::TuningProblem::Load({kProblem, "fosmc", std::nullopt, std::nullopt, set, "unused"});
-  const app::TuningProblem::Evaluation e = t.Evaluate(t.initial());
+  const tune::TuningProblem t = tune::TuningProblem::Load({kProblem, "fosmc", std::nullopt, std::nullopt, set});
+  const tune::TuningProblem::Evaluation e = t.Evaluate(t.initial());
   ASSERT_EQ(e.scenarios.size(), 2u);
   EXPECT_EQ(e.scenarios[0].status, "ok");
   EXPECT_EQ(e.scenarios[1].status, "diverged");

@@ -10,6 +10,7 @@
 
 #include "koopctl/app/tune.hpp"
 #include "koopctl/core/random.hpp"
+#include "koopctl/tune/evaluator.hpp"
 
 namespace koopctl {
 namespace {
@@ -59,7 +60,7 @@ TEST(Tune, OneGainOptimumSurvivesIndependentProbes) {
   const double best = r["best"]["cost"], kd = r["best"]["values"][0];
   EXPECT_LT(best, r["initial"]["cost"].get<double>());
 
-  const app::TuningProblem t = app::TuningProblem::Load(args);
+  const tune::TuningProblem t = tune::TuningProblem::Load({args.problem, args.controller, args.budget, args.seed, args.overrides});
   Rng rng(11);  // fixed seed: the probes are the same on every run
   for (int i = 0; i < 6; ++i) {
     const double probe = std::exp(rng.Uniform(0, std::log(200.0)));
@@ -83,9 +84,16 @@ TEST(Tune, SameSeedSameBytesAndOtherSeedOtherHistory) {
   app::Tune({kProblem, "pid", 40, 5, set, a});
   app::Tune({kProblem, "pid", 40, 5, set, b});
   const Json rc = app::Tune({kProblem, "pid", 40, 6, set, c});
+  // Wall times live under "timing" and nowhere else: without them the files are the same bytes.
+  const auto without_timing = [](const std::string& text) {
+    Json j = Json::parse(text);
+    EXPECT_TRUE(j.contains("timing"));
+    j.erase("timing");
+    return j.dump();
+  };
   const std::string ta = Read(a / "tune.json");
   EXPECT_FALSE(ta.empty());
-  EXPECT_EQ(ta, Read(b / "tune.json"));
+  EXPECT_EQ(without_timing(ta), without_timing(Read(b / "tune.json")));
   EXPECT_EQ(Read(a / "report.json"), Read(b / "report.json"));
   const Json ra = Json::parse(ta);
   EXPECT_EQ(ra["seed"], 5);

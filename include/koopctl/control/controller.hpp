@@ -13,6 +13,7 @@
 
 #include "koopctl/core/types.hpp"
 
+
 namespace koopctl::control {
 
 /// Everything a controller may read at a sample.
@@ -38,6 +39,19 @@ class Controller {
   virtual std::vector<std::string> SignalNames() const { return {}; }
   /// Writes the signals of the last Compute(), SignalNames().size() values.
   virtual void Signals(std::span<double> out) const { (void)out; }
+
+  /// The gains SetGain() changes on a built controller, by their problem-file keys (e.g. "kp").
+  /// A tuner sets these between runs instead of rebuilding the controller from its file.
+  virtual std::vector<std::string> GainNames() const { return {}; }
+  /// Sets gain `name` to `value` on joint `joint` (0 or 1), or on both joints when joint < 0
+  /// (the only choice for a scalar gain such as mu). The controller ends as if it had been built
+  /// with that value; working state is left for the next Reset(). Throws InputError, naming
+  /// `where`.name, for a name not in GainNames(), a joint given to a scalar gain, or a value the
+  /// controller's parameter check rejects (the controller is then unchanged).
+  virtual void SetGain(const std::string& name, int joint, double value, const std::string& where);
 };
+
+/// Writes `value` into entry `joint` of `gain` (both entries when joint < 0).
+void SetJointGain(Vec2& gain, int joint, double value);
 
 }  // namespace koopctl::control

@@ -37,16 +37,10 @@ class FractionalSurface {
     fractional::OperatorOptions fractional;
   };
 
-  FractionalSurface(const Params& p, double period) : p_(p) {
-    using fractional::Form;
-    // Initial-value subtraction (the Caputo form) is done here, so the operators are all RL.
-    d_mu_e_ = fractional::MakeOperator(p_.mu, period, N, Form::kRiemannLiouville, p_.fractional);
-    d_mu_de_ = fractional::MakeOperator(p_.mu, period, N, Form::kRiemannLiouville, p_.fractional);
-    i_mu_e_ = fractional::MakeOperator(-p_.mu, period, N, Form::kRiemannLiouville, p_.fractional);
-    d_1mmu_e_ = fractional::MakeOperator(1 - p_.mu, period, N, Form::kRiemannLiouville, p_.fractional);
-  }
+  FractionalSurface(const Params& p, double period) : p_(p), period_(period) { MakeOperators(); }
   FractionalSurface(const FractionalSurface& o)
       : p_(o.p_),
+        period_(o.period_),
         d_mu_e_(o.d_mu_e_->Clone()),
         d_mu_de_(o.d_mu_de_->Clone()),
         i_mu_e_(o.i_mu_e_->Clone()),
@@ -98,7 +92,29 @@ class FractionalSurface {
   const Vec& s() const { return s_; }
   const Params& params() const { return p_; }
 
+  /// New gains for the next run (a tuner's evaluation). The operators depend only on the order:
+  /// they are rebuilt when mu changes (the fast operators' compression comes from a shared cache,
+  /// fractional/soe.hpp, so each (order, horizon) is compressed once), and kept otherwise. The
+  /// working state is reset.
+  void SetParams(const Params& p) {
+    const bool same_operators = p.mu == p_.mu && p.fractional.method == p_.fractional.method &&
+                                p.fractional.tolerance == p_.fractional.tolerance &&
+                                p.fractional.max_samples == p_.fractional.max_samples;
+    p_ = p;
+    if (!same_operators) MakeOperators();
+    Reset();
+  }
+
  private:
+  void MakeOperators() {
+    using fractional::Form;
+    // Initial-value subtraction (the Caputo form) is done here, so the operators are all RL.
+    d_mu_e_ = fractional::MakeOperator(p_.mu, period_, N, Form::kRiemannLiouville, p_.fractional);
+    d_mu_de_ = fractional::MakeOperator(p_.mu, period_, N, Form::kRiemannLiouville, p_.fractional);
+    i_mu_e_ = fractional::MakeOperator(-p_.mu, period_, N, Form::kRiemannLiouville, p_.fractional);
+    d_1mmu_e_ = fractional::MakeOperator(1 - p_.mu, period_, N, Form::kRiemannLiouville, p_.fractional);
+  }
+
   static Vec Push(fractional::FractionalOperator& op, const Vec& f) {
     Vec out;
     op.Push(std::span<const double>(f.data(), N), std::span<double>(out.data(), N));
@@ -106,6 +122,7 @@ class FractionalSurface {
   }
 
   Params p_;
+  double period_;
   std::unique_ptr<fractional::FractionalOperator> d_mu_e_, d_mu_de_, i_mu_e_, d_1mmu_e_;
   bool started_ = false;
   Vec e0_ = Vec::Zero(), de0_ = Vec::Zero(), s_ = Vec::Zero();

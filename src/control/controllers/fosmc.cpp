@@ -19,9 +19,25 @@ void FosmcParams::Validate(const std::string& where) const {
   fractional.Validate();
 }
 
+bool FosmcParams::SetGain(const std::string& name, int joint, double value, const std::string& where) {
+  if (name == "alpha") {
+    SetJointGain(alpha, joint, value);
+  } else if (name == "beta") {
+    SetJointGain(beta, joint, value);
+  } else if (name == "kr") {
+    SetJointGain(kr, joint, value);
+  } else if (name == "mu") {
+    KOOPCTL_THROW_UNLESS(joint < 0, where << ".mu: one order for both joints; no joint " << joint);
+    mu = value;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 Fosmc::Fosmc(const FosmcParams& params, std::shared_ptr<const model::ManipulatorPlant> nominal,
              double period)
-    : nominal_(std::move(nominal)), surface_(params.Surface(), period) {
+    : params_(params), nominal_(std::move(nominal)), surface_(params.Surface(), period) {
   KOOPCTL_DEMAND(nominal_ != nullptr);
 }
 
@@ -33,6 +49,14 @@ Vec2 Fosmc::Compute(const ControlInput& in) {
 }
 
 void Fosmc::Reset() { surface_.Reset(); }
+
+void Fosmc::SetGain(const std::string& name, int joint, double value, const std::string& where) {
+  FosmcParams p = params_;
+  if (!p.SetGain(name, joint, value, where)) Controller::SetGain(name, joint, value, where);
+  p.Validate(where);
+  surface_.SetParams(p.Surface());
+  params_ = p;
+}
 
 std::unique_ptr<Controller> Fosmc::Clone() const { return std::make_unique<Fosmc>(*this); }
 

@@ -29,7 +29,8 @@ FractionalSurface<4>::Params Broadcast(const FosmcParams& p) {
 Kfosmc::Kfosmc(const FosmcParams& params, std::shared_ptr<const koopman::KoopmanModel> model,
                double period, double regularization, std::optional<Vec2> torque_limit,
                const std::string& where)
-    : model_(std::move(model)),
+    : params_(params),
+      model_(std::move(model)),
       regularization_(regularization),
       torque_limit_(torque_limit),
       surface_(params.Surface(), period) {
@@ -99,6 +100,27 @@ void Kfosmc::Reset() {
 void Kfosmc::Signals(std::span<double> out) const {
   out[0] = surface_.s()[0];
   out[1] = surface_.s()[1];
+}
+
+std::vector<std::string> Kfosmc::GainNames() const {
+  std::vector<std::string> names = FosmcParams::GainNames();
+  names.push_back("regularization");
+  return names;
+}
+
+void Kfosmc::SetGain(const std::string& name, int joint, double value, const std::string& where) {
+  if (name == "regularization") {
+    KOOPCTL_THROW_UNLESS(joint < 0, where << ".regularization: one value for both joints; no joint " << joint);
+    KOOPCTL_THROW_UNLESS(std::isfinite(value) && value >= 0,
+                         where << ".regularization: expected a finite value >= 0, got " << value);
+    regularization_ = value;
+    return;
+  }
+  FosmcParams p = params_;
+  if (!p.SetGain(name, joint, value, where)) Controller::SetGain(name, joint, value, where);
+  p.Validate(where);
+  surface_.SetParams(p.Surface());
+  params_ = p;
 }
 
 ModelSpaceKfosmc::ModelSpaceKfosmc(const FosmcParams& params, const Eigen::Matrix4d& K, double period)

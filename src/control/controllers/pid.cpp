@@ -48,6 +48,21 @@ void Pid::Reset() {
   integral_.setZero();
 }
 
+void Pid::SetGain(const std::string& name, int joint, double value, const std::string& where) {
+  PidParams p = params_;
+  if (name == "kp") {
+    SetJointGain(p.kp, joint, value);
+  } else if (name == "ki") {
+    SetJointGain(p.ki, joint, value);
+  } else if (name == "kd") {
+    SetJointGain(p.kd, joint, value);
+  } else {
+    Controller::SetGain(name, joint, value, where);
+  }
+  p.Validate(where);
+  params_ = p;
+}
+
 std::unique_ptr<Controller> Pid::Clone() const { return std::make_unique<Pid>(*this); }
 
 }  // namespace koopctl::control

@@ -38,6 +38,11 @@ struct FosmcParams {
   /// of the exact operators' (tests/control/fosmc_fast_test.cpp) at near-constant cost per step.
   fractional::OperatorOptions fractional{.method = fractional::Method::kFast};
   void Validate(const std::string& where) const;
+  /// The gains of the law, as Controller::GainNames().
+  static std::vector<std::string> GainNames() { return {"alpha", "beta", "kr", "mu"}; }
+  /// Sets one of GainNames() (joint < 0: both joints; mu is scalar); false for any other name.
+  /// Throws InputError naming `where` for a joint given to mu.
+  bool SetGain(const std::string& name, int joint, double value, const std::string& where);
   FractionalSurface<2>::Params Surface() const {
     return {alpha, beta, kr, mu, variant, derivative_form, integral_form, fractional};
   }
@@ -55,8 +60,12 @@ class Fosmc final : public Controller {
   std::string type() const override { return "fosmc"; }
   std::vector<std::string> SignalNames() const override { return {"s1", "s2"}; }
   void Signals(std::span<double> out) const override;
+  std::vector<std::string> GainNames() const override { return FosmcParams::GainNames(); }
+  void SetGain(const std::string& name, int joint, double value, const std::string& where) override;
+  const FosmcParams& params() const { return params_; }
 
  private:
+  FosmcParams params_;
   std::shared_ptr<const model::ManipulatorPlant> nominal_;
   FractionalSurface<2> surface_;  // working state: the fractional histories
 };

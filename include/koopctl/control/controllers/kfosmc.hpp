@@ -43,8 +43,12 @@ class Kfosmc final : public Controller {
   std::string type() const override { return "kfosmc"; }
   std::vector<std::string> SignalNames() const override { return {"s1", "s2"}; }
   void Signals(std::span<double> out) const override;
+  /// The FOSMC gains and `regularization`.
+  std::vector<std::string> GainNames() const override;
+  void SetGain(const std::string& name, int joint, double value, const std::string& where) override;
 
  private:
+  FosmcParams params_;
   std::shared_ptr<const koopman::KoopmanModel> model_;
   double regularization_;
   std::optional<Vec2> torque_limit_;

@@ -34,6 +34,9 @@ class Pid final : public Controller {
   void Reset() override;
   std::unique_ptr<Controller> Clone() const override;
   std::string type() const override { return "pid"; }
+  std::vector<std::string> GainNames() const override { return {"kp", "ki", "kd"}; }
+  void SetGain(const std::string& name, int joint, double value, const std::string& where) override;
+  const PidParams& params() const { return params_; }
 
  private:
   PidParams params_;

@@ -1,0 +1,270 @@
+#include "koopctl/tune/evaluator.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "koopctl/control/controllers/kfosmc.hpp"
+#include "koopctl/core/error.hpp"
+#include "koopctl/koopman/model.hpp"
+#include "koopctl/sim/simulation.hpp"
+
+namespace koopctl::tune {
+namespace {
+
+// The node at a dotted path, or nullptr.
+const Json* Find(const Json& root, const std::string& path) {
+  const Json* node = &root;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? dot : dot - start);
+    if (!node->is_object() || !node->contains(key)) return nullptr;
+    node = &(*node)[key];
+    if (dot == std::string::npos) return node;
+    start = dot + 1;
+  }
+}
+
+// The message of a nested InputError without its "koopctl: " prefix, to wrap it in context.
+std::string Bare(const InputError& e) {
+  const std::string what = e.what();
+  const std::string prefix = "koopctl: ";
+  return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
+}
+
+std::string List(const std::vector<std::string>& names) {
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
+std::vector<std::string> Keys(const Json& object) {
+  std::vector<std::string> names;
+  for (const auto& item : object.items()) names.push_back(item.key());
+  return names;
+}
+
+// The tuning block for `controller`: tuning.<controller>, or tuning itself when it holds
+// `parameters` directly.
+TuningOptions ReadTuning(const Json& problem, const std::string& source, const std::string& controller) {
+  KOOPCTL_THROW_UNLESS(problem.contains("tuning") && problem["tuning"].is_object(),
+                       source << ": tuning: missing; expected {\"" << controller << "\": {\"parameters\": [...]}}");
+  const Json& tuning = problem["tuning"];
+  if (tuning.contains("parameters")) {
+    ConfigNode node(tuning, source, "tuning");
+    return TuningOptions::FromConfig(node);
+  }
+  if (!tuning.contains(controller)) {
+    const std::string near = NearestWord(controller, Keys(tuning));
+    KOOPCTL_THROW(source << ": tuning: no block for controller \"" << controller << "\" (blocks: " << List(Keys(tuning))
+                         << ")" << (near.empty() ? "" : "; did you mean \"" + near + "\"?"));
+  }
+  ConfigNode node(tuning[controller], source, "tuning." + controller);
+  return TuningOptions::FromConfig(node);
+}
+
+}  // namespace
+
+TuningProblem TuningProblem::Load(const TuningInput& input, const ModelRecipeRunner& recipes) {
+  TuningProblem t;
+  t.path_ = input.problem;
+  t.controller_ = input.controller;
+  const std::string source = input.problem.string();
+  t.base_ = ReadJsonFile(input.problem);
+  for (const auto& o : input.overrides) io::ApplyOverride(t.base_, o);
+
+  const Json* controllers = Find(t.base_, "controllers");
+  if (!controllers || !controllers->is_object() || !controllers->contains(input.controller)) {
+    const std::vector<std::string> names = controllers && controllers->is_object() ? Keys(*controllers) : std::vector<std::string>{};
+    const std::string near = NearestWord(input.controller, names);
+    KOOPCTL_THROW("--controller: no controller \"" << input.controller << "\" in " << source << " (available: "
+                                                   << List(names) << ")"
+                                                   << (near.empty() ? "" : "; did you mean \"" + near + "\"?"));
+  }
+  {
+    static const Json kEmpty = Json::object();
+    ConfigNode node(t.base_.contains("cost") ? t.base_["cost"] : kEmpty, source, "cost");
+    t.cost_ = CostOptions::FromConfig(node);
+  }
+  t.options_ = ReadTuning(t.base_, source, input.controller);
+  if (input.budget) t.options_.budget = *input.budget;
+  if (input.seed) t.options_.seed = *input.seed;
+  t.options_.Validate();
+  t.scenarios_ = ReadScenarios(t.base_.contains("scenarios") ? &t.base_["scenarios"] : nullptr, source);
+  for (const auto& o : t.options_.set) io::ApplyOverride(t.base_, o);
+  t.error_after_ = ErrorAfterTimes(t.options_.constraints);
+
+  // An inline model recipe runs once, on the nominal problem; every later build reuses the model.
+  std::shared_ptr<const koopman::KoopmanModel> model;
+  io::LoadOptions load;
+  load.only = {t.controller_};
+  load.build_model = [&](ConfigNode& recipe, const model::ManipulatorPlant& plant) {
+    if (!model) {
+      KOOPCTL_THROW_UNLESS(recipes != nullptr, recipe.Location() << ": an inline model recipe needs a recipe runner");
+      t.model_json_ = recipes(recipe, plant);
+      ++t.identifications_;
+      model = std::make_shared<const koopman::KoopmanModel>(
+          koopman::KoopmanModel::FromJson(t.model_json_, recipe.Location()));
+    }
+    return model;
+  };
+  // The whole problem must build before we look inside the controller block.
+  io::Problem nominal = io::LoadProblemJson(t.base_, t.path_, load);
+  KOOPCTL_THROW_UNLESS(dynamic_cast<control::ModelSpaceKfosmc*>(nominal.controllers.front().controller.get()) == nullptr,
+                       source << ": controllers." << t.controller_
+                              << ": a model-space kfosmc drives the paper's linear model, not the arm; it is not tuned");
+  t.ReadInitialValues();
+  t.CheckGains(*nominal.controllers.front().controller);
+  for (size_t s = 0; s < t.scenarios().size(); ++s) {
+    try {
+      Json json = t.base_;
+      for (const auto& o : t.scenarios()[s].set) io::ApplyOverride(json, o);
+      t.built_.push_back(io::LoadProblemJson(std::move(json), t.path_, load));
+      t.SetGains(*t.built_.back().controllers.front().controller->Clone(), t.initial_);
+    } catch (const InputError& e) {
+      KOOPCTL_THROW(source << ": scenarios[" << s << "] (" << t.scenarios()[s].name << "): " << Bare(e));
+    }
+  }
+  return t;
+}
+
+void TuningProblem::ReadInitialValues() {
+  const std::string block = "controllers." + controller_;
+  for (size_t i = 0; i < options_.parameters.size(); ++i) {
+    const Parameter& p = options_.parameters[i];
+    const std::string where = options_.location + ".parameters[" + std::to_string(i) + "].key";
+    if (p.initial) {
+      initial_.push_back(*p.initial);
+      continue;
+    }
+    const Json* current = Find(base_, block + "." + p.key);
+    if (!current) {
+      const std::string near = NearestWord(p.key, Keys(*Find(base_, block)));
+      KOOPCTL_THROW(where << ": " << block << " has no key \"" << p.key << "\""
+                          << (near.empty() ? "" : " (did you mean \"" + near + "\"?)")
+                          << "; give \"initial\" to set a key the block leaves at its default");
+    }
+    const bool pair =
+        current->is_array() && current->size() == 2 && (*current)[0].is_number() && (*current)[1].is_number();
+    KOOPCTL_THROW_UNLESS(current->is_number() || pair,
+                         where << ": " << block << "." << p.key << " is not a number or a per-joint pair: " << current->dump());
+    double value = 0;
+    if (current->is_number()) {
+      value = current->get<double>();
+    } else if (p.joint) {
+      value = (*current)[*p.joint].get<double>();
+    } else {
+      KOOPCTL_THROW_UNLESS((*current)[0] == (*current)[1], where << ": " << block << "." << p.key << " = "
+                                                                << current->dump()
+                                                                << " differs per joint; give \"joint\" or \"initial\"");
+      value = (*current)[0].get<double>();
+    }
+    initial_.push_back(std::clamp(value, p.lower, p.upper));
+  }
+}
+
+// Every parameter is a gain the controller can set, and every bound is accepted (others at the
+// initial point): errors name the parameter, before any simulation.
+void TuningProblem::CheckGains(const control::Controller& prototype) const {
+  const std::vector<std::string> names = prototype.GainNames();
+  for (size_t i = 0; i < options_.parameters.size(); ++i) {
+    const Parameter& p = options_.parameters[i];
+    const std::string where = options_.location + ".parameters[" + std::to_string(i) + "]";
+    if (std::find(names.begin(), names.end(), p.key) == names.end()) {
+      const std::string near = NearestWord(p.key, names);
+      KOOPCTL_THROW(where << ".key: \"" << p.key << "\" is not a gain of the " << prototype.type()
+                          << " controller that a tuner can set (gains: " << (names.empty() ? "none" : List(names)) << ")"
+                          << (near.empty() ? "" : "; did you mean \"" + near + "\"?"));
+    }
+    for (const double bound : {p.lower, p.upper}) {
+      std::vector<double> values = initial_;
+      values[i] = bound;
+      try {
+        SetGains(*prototype.Clone(), values);
+      } catch (const InputError& e) {
+        KOOPCTL_THROW(where << ": " << p.Label() << " = " << bound << " is rejected: " << Bare(e));
+      }
+    }
+  }
+}
+
+void TuningProblem::SetGains(control::Controller& controller, const std::vector<double>& values) const {
+  KOOPCTL_DEMAND(values.size() == options_.parameters.size());
+  const std::string where = path_.string() + ": controllers." + controller_;
+  for (size_t i = 0; i < values.size(); ++i) {
+    const Parameter& p = options_.parameters[i];
+    controller.SetGain(p.key, p.joint ? *p.joint : -1, values[i], where);
+  }
+}
+
+void TuningProblem::SetValues(Json& problem, const std::vector<double>& values) const {
+  KOOPCTL_DEMAND(values.size() == options_.parameters.size());
+  for (size_t i = 0; i < values.size(); ++i) {
+    const Parameter& p = options_.parameters[i];
+    const std::string path = "controllers." + controller_ + "." + p.key;
+    Json value = values[i];
+    if (p.joint) {
+      // Read after the earlier parameters: kp[0] and kp[1] may both be tuned.
+      const Json* current = Find(problem, path);
+      value = current && current->is_array() ? *current
+                                             : Json::array({current ? *current : value, current ? *current : value});
+      value[*p.joint] = values[i];
+    }
+    io::ApplyOverride(problem, path + "=" + value.dump());
+  }
+}
+
+Json TuningProblem::WithValues(const std::vector<double>& values) const {
+  Json json = base_;
+  SetValues(json, values);
+  return json;
+}
+
+TuningProblem::Evaluation TuningProblem::Evaluate(const std::vector<double>& values) const {
+  const size_t n = built_.size();
+  Evaluation e;
+  e.scenarios.resize(n);
+  e.metrics.resize(n);
+  e.values.resize(n);
+  const auto run = [&](size_t s) {
+    const io::Problem& p = built_[s];
+    std::unique_ptr<control::Controller> controller = p.controllers.front().controller->Clone();
+    SetGains(*controller, values);
+    report::MetricsAccumulator metrics(p.error_times, error_after_);
+    const sim::SimResult r = sim::Simulate(*p.plant, *controller, *p.reference, *p.disturbance, p.initial_state,
+                                           p.simulation, {metrics.AsObserver()});
+    e.metrics[s] = metrics.Result();
+    const bool diverged = r.status != sim::SimStatus::kOk;
+    const Json summary{{"status", sim::ToString(r.status)}, {"t_end", r.t_end}, {"metrics", e.metrics[s].ToJson()}};
+    e.scenarios[s] = EvaluateRunCost(cost_, summary, p.simulation.t_final);
+    for (const Constraint& c : options_.constraints) {
+      double v = c.Value(e.metrics[s], diverged);
+      // A diverged run was not held for the rest of the horizon: count that time as saturated.
+      if (diverged && c.metric == "saturation_time") v += std::max(0.0, p.simulation.t_final - r.t_end);
+      e.values[s].push_back(v);
+    }
+  };
+  if (n == 1) {
+    run(0);
+  } else {
+    tbb::this_task_arena::isolate([&] { tbb::parallel_for(size_t{0}, n, run); });
+  }
+  // Serial reductions in scenario order: the same bits for every thread count.
+  std::vector<double> costs(n), weights(n);
+  for (size_t s = 0; s < n; ++s) {
+    costs[s] = e.scenarios[s].cost;
+    weights[s] = scenarios()[s].weight;
+  }
+  e.cost = options_.aggregate.Combine(costs, weights);
+  for (size_t i = 0; i < options_.constraints.size(); ++i) {
+    double worst = e.values[0][i];
+    for (size_t s = 1; s < n; ++s) worst = std::max(worst, e.values[s][i]);
+    e.g.push_back(worst - options_.constraints[i].max);
+  }
+  return e;
+}
+
+}  // namespace koopctl::tune

@@ -1,0 +1,216 @@
+// Reading and checking a tuning block (tune/tuner.hpp).
+
+#include <algorithm>
+#include <cmath>
+
+#include "koopctl/core/error.hpp"
+#include "koopctl/tune/tuner.hpp"
+#include "tuner_options.hpp"
+
+namespace koopctl::tune {
+namespace internal {
+
+const std::map<std::string, nlopt::algorithm>& Algorithms() {
+  static const std::map<std::string, nlopt::algorithm> table{
+      {"LN_BOBYQA", nlopt::LN_BOBYQA},   {"LN_NELDERMEAD", nlopt::LN_NELDERMEAD},
+      {"LN_SBPLX", nlopt::LN_SBPLX},     {"LN_COBYLA", nlopt::LN_COBYLA},
+      {"GN_CRS2_LM", nlopt::GN_CRS2_LM}, {"GN_DIRECT_L", nlopt::GN_DIRECT_L},
+      {"GN_ISRES", nlopt::GN_ISRES}};
+  return table;
+}
+
+std::string Explain(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "converged";
+    case nlopt::STOPVAL_REACHED: return "reached the stop value";
+    case nlopt::FTOL_REACHED: return "converged: the cost changed by less than the tolerance";
+    case nlopt::XTOL_REACHED: return "converged: the step fell below xtol_rel";
+    case nlopt::MAXEVAL_REACHED: return "used the whole evaluation budget; more may improve the cost";
+    case nlopt::MAXTIME_REACHED: return "ran out of time";
+    case nlopt::ROUNDOFF_LIMITED: return "stopped by round-off; the best point so far is kept";
+    case nlopt::FORCED_STOP: return "stopped by the objective";
+    case nlopt::INVALID_ARGS: return "NLopt rejected the problem setup";
+    case nlopt::OUT_OF_MEMORY: return "NLopt ran out of memory";
+    default: return "NLopt failed";
+  }
+}
+
+std::string Inner(const std::string& algorithm) {
+  const std::string prefix = kAuglagPrefix;
+  return algorithm.rfind(prefix, 0) == 0 ? algorithm.substr(prefix.size()) : algorithm;
+}
+
+}  // namespace internal
+
+namespace {
+
+using internal::Algorithms;
+using internal::Inner;
+
+void CheckAlgorithm(const std::string& algorithm, const std::string& where) {
+  if (Algorithms().contains(Inner(algorithm))) return;
+  std::string list;
+  for (const auto& name : SupportedAlgorithms()) list += (list.empty() ? "" : ", ") + name;
+  const std::string near = NearestWord(Inner(algorithm), SupportedAlgorithms());
+  KOOPCTL_THROW(where << ": unsupported algorithm \"" << algorithm << "\""
+                      << (near.empty() ? "" : " (did you mean \"" + near + "\"?)") << "; supported: " << list
+                      << ", each also as \"AUGLAG:<name>\"");
+}
+
+std::vector<std::string> ReadAlgorithms(ConfigNode& node) {
+  const Json* value = node.Optional("algorithm");
+  if (value == nullptr) return {"LN_BOBYQA"};
+  const std::string where = node.Where("algorithm");
+  std::vector<std::string> chain;
+  if (value->is_string()) {
+    chain.push_back(value->get<std::string>());
+    CheckAlgorithm(chain.back(), where);
+    return chain;
+  }
+  KOOPCTL_THROW_UNLESS(value->is_array() && !value->empty(),
+                       where << ": expected an algorithm name or a non-empty chain [\"GN_DIRECT_L\", \"LN_BOBYQA\"], got "
+                             << value->dump());
+  for (size_t i = 0; i < value->size(); ++i) {
+    const Json& item = (*value)[i];
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    KOOPCTL_THROW_UNLESS(item.is_string(), at << ": expected an algorithm name, got " << item.dump());
+    chain.push_back(item.get<std::string>());
+    CheckAlgorithm(chain.back(), at);
+  }
+  return chain;
+}
+
+Parameter ReadParameter(ConfigNode& item) {
+  Parameter p;
+  p.key = item.String("key", std::nullopt);
+  KOOPCTL_THROW_UNLESS(!p.key.empty() && p.key.front() != '.' && p.key.back() != '.',
+                       item.Where("key") << ": expected a dotted key inside the controller block, got \"" << p.key << "\"");
+  if (item.Has("joint")) p.joint = static_cast<int>(item.Integer("joint", std::nullopt, Range::Closed(0, 1)));
+  p.lower = item.Number("lower", std::nullopt);
+  p.upper = item.Number("upper", std::nullopt);
+  p.log = item.Boolean("log", false);
+  KOOPCTL_THROW_UNLESS(p.lower < p.upper, item.Where("lower") << ": expected lower < upper, got lower = " << p.lower
+                                                              << ", upper = " << p.upper);
+  KOOPCTL_THROW_UNLESS(!p.log || p.lower > 0, item.Where("lower") << ": a log-space parameter needs lower > 0, got "
+                                                                  << p.lower);
+  if (item.Has("initial")) p.initial = item.Number("initial", std::nullopt, Range::Closed(p.lower, p.upper));
+  item.Finish();
+  return p;
+}
+
+}  // namespace
+
+const std::vector<std::string>& SupportedAlgorithms() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& entry : Algorithms()) out.push_back(entry.first);
+    return out;
+  }();
+  return names;
+}
+
+bool IsStochastic(const std::string& algorithm) {
+  const std::string inner = Inner(algorithm);
+  return inner == "GN_CRS2_LM" || inner == "GN_ISRES";
+}
+
+bool TakesConstraints(const std::string& algorithm) {
+  return algorithm != Inner(algorithm) || algorithm == "LN_COBYLA" || algorithm == "GN_ISRES";
+}
+
+TuningOptions TuningOptions::FromConfig(ConfigNode& node) {
+  TuningOptions o;
+  o.location = node.Location();
+  o.algorithms = ReadAlgorithms(node);
+  o.budget = node.Integer("budget", o.budget, Range::Closed(1, 1e7));
+  if (node.Has("budget_split")) o.budget_split = node.Numbers("budget_split", Range::Positive());
+  o.starts = node.Integer("starts", o.starts, Range::Closed(1, 1e4));
+  o.xtol_rel = node.Number("xtol_rel", o.xtol_rel, Range::NonNegative());
+  o.seed = static_cast<std::uint64_t>(node.Integer("seed", 0, Range::NonNegative()));
+  if (const Json* set = node.Optional("set")) {
+    KOOPCTL_THROW_UNLESS(set->is_array(), node.Where("set") << ": expected a list of \"path=value\" strings");
+    for (const auto& item : *set) {
+      KOOPCTL_THROW_UNLESS(item.is_string(), node.Where("set") << ": expected \"path=value\", got " << item.dump());
+      o.set.push_back(item.get<std::string>());
+    }
+  }
+  if (const Json* aggregate = node.Optional("aggregate")) o.aggregate = Aggregate::FromJson(*aggregate, node.Where("aggregate"));
+  o.constraints = ReadConstraints(node.Optional("constraints"), node.source(),
+                                  (node.path().empty() ? "" : node.path() + ".") + "constraints");
+  const Json& list = node.Raw("parameters");
+  KOOPCTL_THROW_UNLESS(list.is_array() && !list.empty(),
+                       node.Where("parameters") << ": expected a non-empty list of {\"key\", \"lower\", \"upper\"}");
+  for (size_t i = 0; i < list.size(); ++i) {
+    ConfigNode item(list[i], node.source(), node.path() + ".parameters[" + std::to_string(i) + "]");
+    Parameter p = ReadParameter(item);
+    for (const auto& other : o.parameters) {
+      KOOPCTL_THROW_UNLESS(other.Label() != p.Label() && !(other.key == p.key && (!other.joint || !p.joint)),
+                           item.Where("key") << ": \"" << p.Label() << "\" overlaps \"" << other.Label() << "\"");
+    }
+    o.parameters.push_back(std::move(p));
+  }
+  node.Finish();
+  o.Validate();
+  return o;
+}
+
+void TuningOptions::Validate() const {
+  KOOPCTL_THROW_UNLESS(!algorithms.empty(), location << ".algorithm: empty chain");
+  for (size_t i = 0; i < algorithms.size(); ++i) {
+    const std::string where = location + ".algorithm" + (algorithms.size() > 1 ? "[" + std::to_string(i) + "]" : "");
+    CheckAlgorithm(algorithms[i], where);
+    KOOPCTL_THROW_UNLESS(constraints.empty() || TakesConstraints(algorithms[i]),
+                         where << ": " << algorithms[i] << " cannot take the " << constraints.size()
+                               << " constraint(s) of " << location << ".constraints; use LN_COBYLA, GN_ISRES or \"AUGLAG:"
+                               << algorithms[i] << "\"");
+  }
+  KOOPCTL_THROW_UNLESS(budget >= 1, location << ".budget: expected >= 1, got " << budget);
+  KOOPCTL_THROW_UNLESS(!parameters.empty(), location << ".parameters: nothing to tune");
+  if (!budget_split.empty()) {
+    KOOPCTL_THROW_UNLESS(budget_split.size() == algorithms.size(),
+                         location << ".budget_split: " << budget_split.size() << " shares for a chain of "
+                                  << algorithms.size() << " algorithms");
+    double sum = 0;
+    for (double s : budget_split) sum += s;
+    KOOPCTL_THROW_UNLESS(std::abs(sum - 1) <= 1e-9, location << ".budget_split: the shares must sum to 1, got " << sum);
+  }
+  const std::vector<long> budgets = StageBudgets();
+  for (size_t i = 0; i < budgets.size(); ++i) {
+    const long need = Inner(algorithms[i]).rfind("LN_", 0) == 0 ? starts : 1;
+    KOOPCTL_THROW_UNLESS(budgets[i] >= need, location << ".budget: stage " << i << " (" << algorithms[i] << ") gets "
+                                                      << budgets[i] << " evaluations, fewer than its " << need
+                                                      << " start(s)");
+  }
+}
+
+std::vector<long> TuningOptions::StageBudgets() const {
+  const size_t k = algorithms.size();
+  std::vector<long> out(k);
+  long given = 0;
+  for (size_t i = 0; i + 1 < k; ++i) {
+    const double share = budget_split.empty() ? 1.0 / static_cast<double>(k) : budget_split[i];
+    out[i] = std::max(1L, static_cast<long>(std::floor(share * static_cast<double>(budget))));
+    given += out[i];
+  }
+  out[k - 1] = std::max(1L, budget - given);  // the last stage takes the rounding remainder
+  return out;
+}
+
+Json TuningOptions::ToJson() const {
+  bool stochastic = false;
+  for (const auto& a : algorithms) stochastic = stochastic || IsStochastic(a) || starts > 1;
+  Json constraint_list = Json::array();
+  for (const auto& c : constraints) constraint_list.push_back(c.ToJson());
+  return {{"algorithm", algorithms.size() == 1 ? Json(algorithms.front()) : Json(algorithms)},
+          {"budget", budget},
+          {"budget_split", budget_split.empty() ? Json(nullptr) : Json(budget_split)},
+          {"stage_budgets", StageBudgets()},
+          {"starts", starts},
+          {"xtol_rel", xtol_rel},
+          {"seed", seed},
+          {"stochastic", stochastic},
+          {"aggregate", aggregate.ToJson()},
+          {"set", set}};
+}
+
+}  // namespace koopctl::tune
