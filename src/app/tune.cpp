@@ -47,8 +47,9 @@ void RebasePaths(Json& problem, const std::filesystem::path& from, const std::fi
   }
 }
 
-// An inline KFOSMC recipe: collect on the plant, identify, as `koopctl simulate` does.
-Json RunRecipe(ConfigNode& recipe, const model::ManipulatorPlant& plant) {
+}  // namespace
+
+Json RunModelRecipe(ConfigNode& recipe, const model::ManipulatorPlant& plant) {
   ConfigNode collect = recipe.Child("collect");
   CollectedData data = CollectData(plant, collect, sim::SimOptions{});
   ConfigNode identify = recipe.Child("identify");
@@ -56,6 +57,8 @@ Json RunRecipe(ConfigNode& recipe, const model::ManipulatorPlant& plant) {
   recipe.Finish();
   return ModelReport(koopman::Identify(data.data, config));
 }
+
+namespace {
 
 Json ScenarioTerms(const tune::TuningProblem& t, const tune::TuningProblem::Evaluation& e) {
   const auto pair = [](const Vec2& v) { return Json::array({v[0], v[1]}); };
@@ -151,7 +154,7 @@ Json Tune(const TuneArgs& args) {
   const tbb::global_control pool(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
 
   const tune::TuningProblem t = tune::TuningProblem::Load(
-      {args.problem, args.controller, args.budget, args.seed, args.overrides}, RunRecipe);
+      {args.problem, args.controller, args.budget, args.seed, args.overrides}, RunModelRecipe);
   const double setup_seconds = Seconds(start);
   const bool show = !args.quiet && isatty(fileno(stderr));
   const Clock::time_point tuning_start = Clock::now();

@@ -39,6 +39,62 @@ TEST(TuneCli, TunedProblemReproducesTheTunedRun) {
   EXPECT_NEAR(j, tune["best"]["cost"].get<double>(), 1e-12 * j);  // association of the sum only
 }
 
+double Sum(const nlohmann::json& pair) { return pair[0].get<double>() + pair[1].get<double>(); }
+
+TEST(TuneCli, SimulateOfTheTunedProblemReproducesEveryScenarioCost) {
+  // Listed and sampled scenarios (payload, friction, initial state), a torque limit, a constraint.
+  const auto dir = ScratchDir("tune_cli_scenarios");
+  const std::string scenarios =
+      R"('scenarios={"list":[{"name":"nominal"},{"name":"heavy","weight":0.5,"set":["plant.m2=1.5"]}],)"
+      R"("sample":{"count":3,"seed":9,"ranges":{"plant.m2":[0.8,1.6],"initial_state.q":[[1.2,0.5],[1.9,1.0]]}}}')";
+  const CliResult ok = RunCli("tune " + kProblem + " --controller pid --budget 12 --set simulation.t_final=3" +
+                              " --set plant.torque_limit=60 --set tuning.pid.algorithm=LN_COBYLA --set " +
+                              R"('tuning.pid.constraints=[{"metric":"saturation_time","max":0.05}]')" + " --set " +
+                              scenarios + " --out " + (dir / "tune").string());
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  const auto tune = nlohmann::json::parse(ReadText(dir / "tune" / "tune.json"));
+  ASSERT_EQ(tune["scenarios"].size(), 5u);
+  EXPECT_EQ(tune["scenario_sample"]["seed"], 9);
+  for (size_t s = 0; s < tune["scenarios"].size(); ++s) {
+    std::string sets;
+    for (const auto& o : tune["scenarios"][s]["set"]) sets += " --set '" + o.get<std::string>() + "'";
+    const auto out = dir / ("sim" + std::to_string(s));
+    const CliResult sim = RunCli("simulate " + (dir / "tune" / "tuned_problem.json").string() + " --controllers pid" +
+                                 sets + " --out " + out.string());
+    ASSERT_EQ(sim.status, 0) << sim.err;
+    const auto report = nlohmann::json::parse(ReadText(out / "report.json"));
+    const auto& m = report["runs"][0]["metrics"];
+    // J = ISE + 1e-4 ∫τ² (the problem's cost block), from simulate's own metrics.
+    const double j = Sum(m["ise"]) + 1e-4 * Sum(m["effort"]);
+    const double reported = tune["best"]["scenarios"][s]["cost"];
+    EXPECT_NEAR(j, reported, 1e-9 * reported) << tune["scenarios"][s]["name"];
+    EXPECT_EQ(m["saturation_time"][0].get<double>(), tune["best"]["scenarios"][s]["saturation_time"][0].get<double>());
+  }
+}
+
+TEST(TuneCli, ProgressLineOnATerminalOnly) {
+  const auto dir = ScratchDir("tune_cli_progress");
+  const std::string args = "tune " + kProblem + " --controller pid --budget 3 --set simulation.t_final=1 --out ";
+  // stderr to a file is not a terminal: nothing but the summary on stdout.
+  const CliResult plain = RunCli(args + (dir / "a").string());
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(plain.err, "");
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "util-linux script(1) not found";
+  // script(1) runs the command on a pseudo-terminal and copies what it shows to a file.
+  const auto run_on_tty = [&](const std::string& extra, const std::string& out) {
+    const auto log = dir / (out + ".log");
+    const std::string command = "script -qec '" + std::string(KOOPCTL_BINARY) + " " + args + (dir / out).string() +
+                                extra + "' " + log.string() + " >/dev/null 2>&1";
+    EXPECT_EQ(std::system(command.c_str()), 0) << command;
+    return ReadText(log);
+  };
+  const std::string shown = run_on_tty("", "b");
+  EXPECT_NE(shown.find("\rtune: evaluation 3/3"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("(feasible)"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("ETA"), std::string::npos) << shown;
+  EXPECT_EQ(run_on_tty(" --quiet", "c").find("tune: evaluation"), std::string::npos);
+}
+
 struct BadCase {
   std::string args, expected;
 };
@@ -59,6 +115,18 @@ TEST(TuneCli, BadInputExitsTwoAndWritesNothing) {
       {"--controller pid --set 'scenarios=[{\"name\":\"a\",\"wieght\":1}]'", "scenarios[0].wieght: unknown key"},
       {"--controller pid --set tuning.pid=null", "tuning"},
       {"--controller pid --budget 0", "--budget"},
+      {"--controller pid --threads 0", "--threads"},
+      {"--controller pid --set tuning.pid.algorithm=LN_COBYLA --set "
+       "'tuning.pid.constraints=[{\"metric\":\"saturation_tme\",\"max\":0}]'",
+       "tuning.pid.constraints[0].metric: unknown metric \"saturation_tme\" (did you mean \"saturation_time\"?)"},
+      {"--controller pid --set 'tuning.pid.aggregate={\"cvar\":1.5}'",
+       "tuning.pid.aggregate.cvar: expected alpha in (0, 1)"},
+      {"--controller pid --set 'scenarios={\"sample\":{\"count\":3,\"seed\":1,\"ranges\":{\"plant.m2\":[1.6,0.8]}}}'",
+       "scenarios.sample.ranges.plant.m2: inverted range, lo = 1.6 > hi = 0.8"},
+      {"--controller pid --set 'tuning.pid.algorithm=[\"GN_DIRECT_L\",\"LN_BOBYQAA\"]'",
+       "tuning.pid.algorithm[1]: unsupported algorithm \"LN_BOBYQAA\" (did you mean \"LN_BOBYQA\"?)"},
+      {"--controller pid --set 'tuning.pid.constraints=[{\"metric\":\"saturation_time\",\"max\":0}]'",
+       "tuning.pid.algorithm: LN_BOBYQA cannot take the 2 constraint(s) of"},
   };
   for (const auto& c : cases) {
     const auto dir = ScratchDir("tune_cli_bad");

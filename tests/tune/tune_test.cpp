@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "koopctl/app/tune.hpp"
@@ -99,6 +100,25 @@ TEST(Tune, SameSeedSameBytesAndOtherSeedOtherHistory) {
   EXPECT_EQ(ra["seed"], 5);
   EXPECT_EQ(rc["seed"], 6);
   EXPECT_NE(ra["history"], rc["history"]);
+}
+
+TEST(Tune, OneAndTwoThreadsGiveTheSameBestAndHistory) {
+  // Scenarios run in parallel within an evaluation and multistart's searches run in parallel:
+  // both must leave no trace of the thread count in the results.
+  const std::vector<std::string> set = {
+      "simulation.t_final=2", "plant.torque_limit=60", "tuning.pid.algorithm=LN_COBYLA", "tuning.pid.starts=3",
+      R"(tuning.pid.constraints=[{"metric":"saturation_time","max":0.05}])", R"(tuning.pid.aggregate="max")",
+      R"(scenarios={"sample":{"count":4,"seed":5,"ranges":{"plant.m2":[0.8,1.6],"initial_state.q":[[1.2,0.5],[1.9,1.0]]}}})"};
+  const Json one = app::Tune({kProblem, "pid", 24, 3, set, Scratch("threads_1"), 1, true});
+  const Json two = app::Tune({kProblem, "pid", 24, 3, set, Scratch("threads_2"), 2, true});
+  EXPECT_EQ(one["timing"]["threads"], 1);
+  EXPECT_EQ(two["timing"]["threads"], 2);
+  EXPECT_EQ(one["best"], two["best"]);
+  EXPECT_EQ(one["history"], two["history"]);
+  EXPECT_EQ(one["constraints"], two["constraints"]);
+  std::set<int> starts;
+  for (const auto& e : one["history"]) starts.insert(e["start"].get<int>());
+  EXPECT_EQ(starts.size(), 3u);  // the three searches all ran
 }
 
 TEST(Tune, DivergingPointsArePenalisedNotFatal) {

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "koopctl/core/config.hpp"
+#include "koopctl/model/manipulator_plant.hpp"
 
 namespace koopctl::app {
 
@@ -42,6 +43,10 @@ struct TuneArgs {
   std::optional<int> threads;          ///< pool size; default the core count
   bool quiet = false;                  ///< no progress line
 };
+
+/// An inline KFOSMC model recipe ({"collect", "identify"}) run on `plant` as `koopctl simulate`
+/// runs it; returns the model JSON (tune::ModelRecipeRunner).
+Json RunModelRecipe(ConfigNode& recipe, const model::ManipulatorPlant& plant);
 
 /// `koopctl tune`: writes the outputs above and returns tune.json.
 Json Tune(const TuneArgs& args);
