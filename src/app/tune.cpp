@@ -49,9 +49,9 @@ void RebasePaths(Json& problem, const std::filesystem::path& from, const std::fi
 
 }  // namespace
 
-Json RunModelRecipe(ConfigNode& recipe, const model::ManipulatorPlant& plant) {
+Json RunModelRecipe(ConfigNode& recipe, const model::ManipulatorPlant& plant, const sim::SimOptions& integration) {
   ConfigNode collect = recipe.Child("collect");
-  CollectedData data = CollectData(plant, collect, sim::SimOptions{});
+  CollectedData data = CollectData(plant, collect, integration);
   ConfigNode identify = recipe.Child("identify");
   const auto config = koopman::IdentifyConfig::FromJson(identify.json(), identify.Location());
   recipe.Finish();
@@ -148,6 +148,7 @@ Json Outline(const TuneArgs& args, const tune::TuningProblem& t, const tune::Tun
 }  // namespace
 
 Json Tune(const TuneArgs& args) {
+  io::GuardOutputs({args.problem}, {args.out});
   const Clock::time_point start = Clock::now();
   const int threads = args.threads.value_or(tbb::info::default_concurrency());
   KOOPCTL_THROW_UNLESS(threads >= 1, "--threads: expected >= 1, got " << threads);
@@ -190,7 +191,7 @@ Json Tune(const TuneArgs& args) {
   Json tuned = t.WithValues(summary.best_values);
   io::LoadOptions load;
   load.only = {t.controller()};
-  load.build_model = [&](ConfigNode&, const model::ManipulatorPlant&) {
+  load.build_model = [&](ConfigNode&, const model::ManipulatorPlant&, const sim::SimOptions&) {
     return std::make_shared<const koopman::KoopmanModel>(koopman::KoopmanModel::FromJson(t.model_json(), model_file));
   };
   io::Problem problem = io::LoadProblemJson(tuned, args.problem, load);

@@ -101,10 +101,11 @@ TuningProblem TuningProblem::Load(const TuningInput& input, const ModelRecipeRun
   std::shared_ptr<const koopman::KoopmanModel> model;
   io::LoadOptions load;
   load.only = {t.controller_};
-  load.build_model = [&](ConfigNode& recipe, const model::ManipulatorPlant& plant) {
+  load.build_model = [&](ConfigNode& recipe, const model::ManipulatorPlant& plant,
+                         const sim::SimOptions& integration) {
     if (!model) {
       KOOPCTL_THROW_UNLESS(recipes != nullptr, recipe.Location() << ": an inline model recipe needs a recipe runner");
-      t.model_json_ = recipes(recipe, plant);
+      t.model_json_ = recipes(recipe, plant, integration);
       ++t.identifications_;
       model = std::make_shared<const koopman::KoopmanModel>(
           koopman::KoopmanModel::FromJson(t.model_json_, recipe.Location()));

@@ -36,9 +36,9 @@ void Evaluate(benchmark::State& state, const std::string& problem, const std::st
 void Simulate(benchmark::State& state, const std::string& problem, const std::string& controller) {
   io::LoadOptions load;
   load.only = {controller};
-  load.build_model = [](ConfigNode& recipe, const model::ManipulatorPlant& plant) {
+  load.build_model = [](ConfigNode& recipe, const model::ManipulatorPlant& plant, const sim::SimOptions& integration) {
     return std::make_shared<const koopman::KoopmanModel>(
-        koopman::KoopmanModel::FromJson(app::RunModelRecipe(recipe, plant), "recipe"));
+        koopman::KoopmanModel::FromJson(app::RunModelRecipe(recipe, plant, integration), "recipe"));
   };
   // tuning.set applies for tuning only; the nominal problem under it is what Evaluate runs.
   const Json file = ReadJsonFile(ProblemPath(problem));

@@ -30,6 +30,7 @@
 
 #include "koopctl/core/config.hpp"
 #include "koopctl/model/manipulator_plant.hpp"
+#include "koopctl/sim/simulation.hpp"
 
 namespace koopctl::app {
 
@@ -45,8 +46,9 @@ struct TuneArgs {
 };
 
 /// An inline KFOSMC model recipe ({"collect", "identify"}) run on `plant` as `koopctl simulate`
-/// runs it; returns the model JSON (tune::ModelRecipeRunner).
-Json RunModelRecipe(ConfigNode& recipe, const model::ManipulatorPlant& plant);
+/// runs it (collecting with the problem's `integration` options); returns the model JSON
+/// (tune::ModelRecipeRunner).
+Json RunModelRecipe(ConfigNode& recipe, const model::ManipulatorPlant& plant, const sim::SimOptions& integration);
 
 /// `koopctl tune`: writes the outputs above and returns tune.json.
 Json Tune(const TuneArgs& args);

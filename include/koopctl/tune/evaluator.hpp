@@ -45,9 +45,10 @@ struct TuningInput {
   std::vector<std::string> overrides;  ///< --set path=value
 };
 
-/// Runs an inline model recipe (collect + identify) on `plant`; returns the model as model JSON
-/// (io's model format, as `koopctl identify` writes it).
-using ModelRecipeRunner = std::function<Json(ConfigNode& recipe, const model::ManipulatorPlant& plant)>;
+/// Runs an inline model recipe (collect + identify) on `plant`, integrating with `integration`;
+/// returns the model as model JSON (io's model format, as `koopctl identify` writes it).
+using ModelRecipeRunner =
+    std::function<Json(ConfigNode& recipe, const model::ManipulatorPlant& plant, const sim::SimOptions& integration)>;
 
 class TuningProblem {
  public:
