@@ -157,7 +157,8 @@ TuningOptions TuningOptions::FromConfig(ConfigNode& node) {
 void TuningOptions::Validate() const {
   KOOPCTL_THROW_UNLESS(!algorithms.empty(), location << ".algorithm: empty chain");
   for (size_t i = 0; i < algorithms.size(); ++i) {
-    const std::string where = location + ".algorithm" + (algorithms.size() > 1 ? "[" + std::to_string(i) + "]" : "");
+    std::string where = location + ".algorithm";
+    if (algorithms.size() > 1) where.append("[").append(std::to_string(i)).append("]");  // no GCC 12 -Wrestrict
     CheckAlgorithm(algorithms[i], where);
     KOOPCTL_THROW_UNLESS(constraints.empty() || TakesConstraints(algorithms[i]),
                          where << ": " << algorithms[i] << " cannot take the " << constraints.size()
