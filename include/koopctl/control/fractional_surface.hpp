@@ -104,16 +104,7 @@ class FractionalSurface {
            "shows the cost)";
   }
 
-  FractionalSurface(const Params& p, double period) : p_(p), period_(period) {
-    using fractional::Form;
-    const auto make = [&](double order) {
-      return fractional::MakeOperator(order, period, N, Form::kRiemannLiouville, p_.fractional);
-    };
-    d_mu_e_ = make(p_.mu);
-    d_mu_de_ = make(p_.mu);
-    i_mu_e_ = make(-p_.mu);
-    d_1mmu_e_ = make(1 - p_.mu);
-  }
+  FractionalSurface(const Params& p, double period) : p_(p), period_(period) { MakeOperators(); }
   FractionalSurface(const FractionalSurface& o)
       : p_(o.p_),
         period_(o.period_),
@@ -179,7 +170,31 @@ class FractionalSurface {
   const Vec& s() const { return s_; }
   const Params& params() const { return p_; }
 
+  /// New gains for the next run (a tuner's evaluation). The operators depend only on the order:
+  /// they are rebuilt when mu changes (the fast operators' compression comes from a shared cache,
+  /// fractional/soe.hpp, so each (order, horizon) is compressed once), and kept otherwise. The
+  /// working state is reset.
+  void SetParams(const Params& p) {
+    const bool same_operators = p.mu == p_.mu && p.fractional.method == p_.fractional.method &&
+                                p.fractional.tolerance == p_.fractional.tolerance &&
+                                p.fractional.max_samples == p_.fractional.max_samples;
+    p_ = p;
+    if (!same_operators) MakeOperators();
+    Reset();
+  }
+
  private:
+  void MakeOperators() {
+    // Initial-value subtraction (the Caputo form) is done in Update(), so the operators are all RL.
+    const auto make = [&](double order) {
+      return fractional::MakeOperator(order, period_, N, fractional::Form::kRiemannLiouville, p_.fractional);
+    };
+    d_mu_e_ = make(p_.mu);
+    d_mu_de_ = make(p_.mu);
+    i_mu_e_ = make(-p_.mu);
+    d_1mmu_e_ = make(1 - p_.mu);
+  }
+
   static Vec Push(fractional::FractionalOperator& op, const Vec& f) {
     Vec out;
     op.Push(std::span<const double>(f.data(), N), std::span<double>(out.data(), N));

@@ -44,8 +44,12 @@ class Kfosmc final : public Controller {
   std::vector<std::string> SignalNames() const override { return {"s1", "s2"}; }
   void Signals(std::span<double> out) const override;
   std::string Note() const override { return FractionalSurface<2>::Caveat(surface_.params()); }
+  /// The FOSMC gains and `regularization`.
+  std::vector<std::string> GainNames() const override;
+  void SetGain(const std::string& name, int joint, double value, const std::string& where) override;
 
  private:
+  FosmcParams params_;
   std::shared_ptr<const koopman::KoopmanModel> model_;
   double regularization_;
   std::optional<Vec2> torque_limit_;
