@@ -4,6 +4,23 @@ project(koopctl VERSION 0.2.0 DESCRIPTION "Data-driven control workbench for rob
 option(KOOPCTL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(KOOPCTL_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 
+option(KOOPCTL_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (any report aborts)" OFF)
+option(KOOPCTL_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+
+# Sanitizers and fuzzing instrument every target, the library included, so they are set before
+# any target is defined. scripts/test.sh builds one such folder with clang: the whole test suite
+# and the fuzz targets share it.
+if(KOOPCTL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(KOOPCTL_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "KOOPCTL_BUILD_FUZZERS needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -47,6 +64,10 @@ set_target_properties(koopctl_cli PROPERTIES OUTPUT_NAME koopctl)
 target_link_libraries(koopctl_cli PRIVATE koopctl::koopctl CLI11::CLI11 koopctl_warnings)
 
 include(cmake/install.cmake)
+
+if(KOOPCTL_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(KOOPCTL_BUILD_TESTS)
   enable_testing()

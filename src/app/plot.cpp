@@ -120,7 +120,10 @@ std::vector<Run> LoadRuns(const fs::path& report_path, const Json& report, const
     KOOPCTL_THROW_UNLESS(acts_on == "arm" || acts_on == "model",
                          where << ".acts_on: expected \"arm\" or \"model\", got \"" << acts_on << "\"");
     run.model_space = acts_on == "model";
-    run.diverged = StringKey(entry, "status", where, "ok") == "diverged";
+    const std::string status = StringKey(entry, "status", where, "ok");
+    KOOPCTL_THROW_UNLESS(status == "ok" || status == "diverged",
+                         where << ".status: expected \"ok\" or \"diverged\", got \"" << status << "\"");
+    run.diverged = status == "diverged";
     const fs::path csv = report_path.parent_path() / trajectory;
     KOOPCTL_THROW_UNLESS(fs::is_regular_file(csv), where << ".trajectory: cannot open the file \""
                                                          << csv.string() << "\"");

@@ -2,7 +2,11 @@ koopctl_add_test(app
   ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/koopman_cli_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/malformed_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/nothing_lost_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/robust_cli_test.cpp)
 add_dependencies(app_test koopctl_cli)
+if(KOOPCTL_SANITIZE)
+  target_compile_definitions(app_test PRIVATE KOOPCTL_SANITIZED=1)
+endif()

@@ -1,0 +1,101 @@
+// The malformed-input corpus (tests/malformed, listed in cases.json): every format (problem files
+// with their collect, tuning and reference blocks, JSON syntax, identification configs, trajectory
+// CSVs, model files, reports, MATLAB files) through every verb that reads it. Each case must exit
+// 2 with exactly one stderr line that names the file and the key or row, write nothing, and take
+// under a second. The expectations are fragments (a key path, "line 5"), not whole messages, so
+// that wording can change.
+//
+// A case: {"file": path under tests/malformed, "run": the arguments, "expect": a fragment,
+// "names": the file the message must name (default: the case's own file name)}. In "run", {file}
+// is the case, {out} an output path in an empty scratch folder, and {data}, {config}, {model}
+// valid inputs from tests/malformed/valid.
+
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <chrono>
+#include <filesystem>
+#include <set>
+
+#include "cli_helpers.hpp"
+#include "koopctl/core/config.hpp"
+
+namespace koopctl {
+namespace {
+namespace fs = std::filesystem;
+
+struct MalformedCase {
+  std::string file, run, expect, names;
+};
+void PrintTo(const MalformedCase& c, std::ostream* os) { *os << c.file; }
+
+const std::string kRoot = testing::SourcePath("tests/malformed");
+
+std::vector<MalformedCase> LoadCases() {
+  std::vector<MalformedCase> cases;
+  for (const auto& c : ReadJsonFile(kRoot + "/cases.json")) {
+    const std::string file = c["file"].get<std::string>();
+    cases.push_back({file, c["run"].get<std::string>(), c["expect"].get<std::string>(),
+                     c.contains("names") ? c["names"].get<std::string>() : fs::path(file).filename().string()});
+  }
+  return cases;
+}
+
+std::string Substitute(std::string text, const std::string& key, const std::string& value) {
+  for (size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + value.size())) {
+    text.replace(at, key.size(), value);
+  }
+  return text;
+}
+
+class MalformedInputTest : public ::testing::TestWithParam<MalformedCase> {};
+
+TEST_P(MalformedInputTest, ExitsTwoWithOneLineNamingFileAndKeyAndWritesNothing) {
+  const MalformedCase& c = GetParam();
+  std::string name = c.file;
+  for (char& ch : name) ch = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+  const fs::path scratch = testing::ScratchDir("malformed_" + name);
+  std::string args = Substitute(c.run, "{file}", kRoot + "/" + c.file);
+  args = Substitute(args, "{out}", (scratch / "out").string());
+  args = Substitute(args, "{data}", kRoot + "/valid/data.csv");
+  args = Substitute(args, "{config}", kRoot + "/valid/ident.json");
+  args = Substitute(args, "{model}", kRoot + "/valid/model.json");
+
+  const auto start = std::chrono::steady_clock::now();
+  const testing::CliResult r = testing::RunCli(args);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  EXPECT_EQ(r.status, 2) << r.err;  // not 1 (a library exception), not -1 (a crash)
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(c.names), std::string::npos) << "does not name " << c.names << ": " << r.err;
+  EXPECT_NE(r.err.find(c.expect), std::string::npos) << "does not name " << c.expect << ": " << r.err;
+  EXPECT_TRUE(fs::is_empty(scratch)) << "wrote into " << scratch;
+#ifndef KOOPCTL_SANITIZED
+  // Bad input is found before any real work. (Sanitized builds run several times slower.)
+  EXPECT_LT(seconds, 1.0);
+#endif
+  (void)seconds;
+  fs::remove_all(scratch);
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, MalformedInputTest, ::testing::ValuesIn(LoadCases()),
+                         [](const auto& param_info) {
+                           std::string n = param_info.param.file;
+                           for (char& ch : n) ch = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+                           return n;
+                         });
+
+TEST(MalformedCorpusTest, CoversEveryFormatWithAtLeastSixtyCases) {
+  const auto cases = LoadCases();
+  EXPECT_GE(cases.size(), 60u);
+  std::set<std::string> kinds, verbs;
+  for (const auto& c : cases) {
+    kinds.insert(c.file.substr(0, c.file.find('/')));
+    verbs.insert(c.run.substr(0, c.run.find(' ')));
+  }
+  EXPECT_EQ(kinds, (std::set<std::string>{"csv", "identify", "json", "mat", "model", "problem", "report"}));
+  EXPECT_EQ(verbs, (std::set<std::string>{"collect", "identify", "plot", "reproduce", "simulate", "tune", "validate"}));
+}
+
+}  // namespace
+}  // namespace koopctl
