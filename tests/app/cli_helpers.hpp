@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -21,7 +22,9 @@ struct CliResult {
 };
 
 inline std::filesystem::path ScratchDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("koopctl_test_" + name);
+  // Named after the source tree too: several checkouts may run their suites at once on one machine.
+  const std::string tree = std::to_string(std::hash<std::string>{}(KOOPCTL_SOURCE_DIR) % 1000000);
+  const auto dir = std::filesystem::temp_directory_path() / ("koopctl_test_" + tree + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -136,6 +136,7 @@ TEST(KillTest, AKilledCommitLeavesEveryFileOldOrNewAndWhole) {
     }
   }
   EXPECT_GE(killed_in_commit, 1);
+  fs::remove_all(dir);  // about 0.5 GB
 }
 
 }  // namespace

@@ -8,12 +8,12 @@
 // A case: {"file": path under tests/malformed, "run": the arguments, "expect": a fragment,
 // "names": the file the message must name (default: the case's own file name)}. In "run", {file}
 // is the case, {out} an output path in an empty scratch folder, and {data}, {config}, {model}
-// valid inputs from tests/malformed/valid.
+// valid inputs from tests/malformed/valid. "Under a second" is CPU time.
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <cctype>
-#include <chrono>
 #include <filesystem>
 #include <set>
 
@@ -48,6 +48,13 @@ std::string Substitute(std::string text, const std::string& key, const std::stri
   return text;
 }
 
+double ChildCpuSeconds() {
+  rusage usage{};
+  ::getrusage(RUSAGE_CHILDREN, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
 class MalformedInputTest : public ::testing::TestWithParam<MalformedCase> {};
 
 TEST_P(MalformedInputTest, ExitsTwoWithOneLineNamingFileAndKeyAndWritesNothing) {
@@ -61,9 +68,11 @@ TEST_P(MalformedInputTest, ExitsTwoWithOneLineNamingFileAndKeyAndWritesNothing) 
   args = Substitute(args, "{config}", kRoot + "/valid/ident.json");
   args = Substitute(args, "{model}", kRoot + "/valid/model.json");
 
-  const auto start = std::chrono::steady_clock::now();
+  // CPU time of the child processes (the shell and koopctl), not wall time: ctest runs cases in
+  // parallel on a shared machine, and only the work koopctl does is the case's own.
+  const double before = ChildCpuSeconds();
   const testing::CliResult r = testing::RunCli(args);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = ChildCpuSeconds() - before;
 
   EXPECT_EQ(r.status, 2) << r.err;  // not 1 (a library exception), not -1 (a crash)
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -72,7 +81,7 @@ TEST_P(MalformedInputTest, ExitsTwoWithOneLineNamingFileAndKeyAndWritesNothing) 
   EXPECT_TRUE(fs::is_empty(scratch)) << "wrote into " << scratch;
 #ifndef KOOPCTL_SANITIZED
   // Bad input is found before any real work. (Sanitized builds run several times slower.)
-  EXPECT_LT(seconds, 1.0);
+  EXPECT_LT(seconds, 1.0) << "CPU seconds";
 #endif
   (void)seconds;
   fs::remove_all(scratch);
