@@ -82,8 +82,10 @@ std::unique_ptr<Controller> MakeKfosmc(ConfigNode& spec, const ControllerContext
   const FosmcParams p = ReadFosmcParams(spec, context);
   const std::string mode = spec.String("mode", "arm", {"arm", "model_space"});
   const double regularization = spec.Number("regularization", 1e-9, Range::NonNegative());
-  std::optional<Vec2> torque_limit = spec.OptionalJoint("torque_limit", Range::Positive());
-  if (!torque_limit) torque_limit = context.plant->torque_limit();
+  // Without its own limit KFOSMC leaves clipping to the plant (the same clamp, so the same applied
+  // torque): the command it asked for then stays visible as the commanded torque and the time
+  // the plant clipped it as saturation_time.
+  const std::optional<Vec2> torque_limit = spec.OptionalJoint("torque_limit", Range::Positive());
   const Json& model = spec.Raw("model");
   if (model.is_object()) {
     KOOPCTL_THROW_UNLESS(mode == "arm", spec.Where("model") << ": an inline recipe builds an arm model; "

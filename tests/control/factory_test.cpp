@@ -110,6 +110,22 @@ TEST(ControllerFactoryTest, KfosmcInvertsTheModelsInputGain) {
   EXPECT_NEAR((c->Compute(in) - expected).norm(), 0, 1e-7);
 }
 
+TEST(ControllerFactoryTest, KfosmcLeavesThePlantsLimitToThePlant) {
+  // Without its own limit KFOSMC returns what it asks for; the plant clips it (its Saturate is
+  // the same clamp), so the command stays visible.
+  ControllerContext context = Context();
+  auto arm = std::make_shared<model::TwoLinkArm>();
+  arm->set_torque_limit(Vec2(0.5, 0.25));
+  context.plant = arm;
+  const Json j = Json::parse(R"({"type": "kfosmc", "model": ")" + WriteDoubleIntegratorModel() + R"("})");
+  ConfigNode node(j, "p.json", "controllers.c");
+  auto c = MakeController(node, context);
+  const ControlInput in{0.0, Vec2(0.3, 0.1), Vec2(0.0, 0.2), Vec2(0.3, 0.1), Vec2(1, 1), Vec2(0.5, -0.5)};
+  const Vec2 tau = c->Compute(in);
+  EXPECT_NEAR((tau - Vec2(10.5, 7.5)).norm(), 0, 1e-7);  // the unclamped value of the test below
+  EXPECT_EQ(arm->Saturate(tau), Vec2(0.5, 0.25));
+}
+
 TEST(ControllerFactoryTest, KfosmcClampsToItsTorqueLimit) {
   const std::string spec = R"({"type": "kfosmc", "torque_limit": [0.5, 0.25], "model": ")" +
                            WriteDoubleIntegratorModel() + R"("})";

@@ -3,8 +3,8 @@
 //   "pid"    kp, ki, kd (number or [2]), output "torque"|"acceleration", integral_limit, model
 //   "fosmc"  alpha, beta, kr (number or [2]), mu, variant "corrected"|"paper",
 //            fractional {method "exact"|"fast" (default "fast"), tolerance, form}, model
-//   "kfosmc" the fosmc keys, mode "arm"|"model_space", regularization, torque_limit (default: the
-//            plant's), and model: a model file
+//   "kfosmc" the fosmc keys, mode "arm"|"model_space", regularization, torque_limit (default: none,
+//            the plant's limit clips the command), and model: a model file
 //            (JSON, path relative to the problem) or an inline recipe {"collect": {...},
 //            "identify": {...}} that the caller runs first (ControllerContext::build_model)
 //   "none"   zero torque
