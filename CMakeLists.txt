@@ -3,6 +3,7 @@ project(koopctl VERSION 0.2.0 DESCRIPTION "Data-driven control workbench for rob
 
 option(KOOPCTL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(KOOPCTL_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
+option(KOOPCTL_BUILD_PYTHON "Build the Python module when pybind11 and Python 3 are found" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -42,11 +43,29 @@ foreach(module IN LISTS KOOPCTL_MODULES)
   endif()
 endforeach()
 
+# The Python extension links the static library into a shared object.
+set_target_properties(koopctl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_executable(koopctl_cli src/cli/main.cpp)
 set_target_properties(koopctl_cli PROPERTIES OUTPUT_NAME koopctl)
 target_link_libraries(koopctl_cli PRIVATE koopctl::koopctl CLI11::CLI11 koopctl_warnings)
 
 include(cmake/install.cmake)
+
+if(KOOPCTL_BUILD_PYTHON)
+  # Debian's interpreter by default: python3-numpy, -pandas and -pytest are installed for it
+  # (a pyenv or virtualenv python3 earlier on PATH may lack them). -DPython3_EXECUTABLE overrides.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+  if(Python3_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "koopctl: no pybind11 or Python 3 development files; the Python module is not built")
+  endif()
+endif()
 
 if(KOOPCTL_BUILD_TESTS)
   enable_testing()

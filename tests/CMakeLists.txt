@@ -16,6 +16,10 @@ foreach(module IN LISTS KOOPCTL_MODULES ITEMS cli)
   endif()
 endforeach()
 
+if(TARGET _koopctl)
+  add_subdirectory(python)
+endif()
+
 # Off in builds whose flags a plain downstream project cannot link against (sanitizers).
 option(KOOPCTL_TEST_PACKAGE "Test the installed CMake package with a downstream project" ON)
 if(KOOPCTL_TEST_PACKAGE)

@@ -50,6 +50,12 @@ sim::SimResult SimulateModelSpace(control::ModelSpaceKfosmc& law, const io::Prob
   return result;
 }
 
+io::Problem LoadProblemFromJson(const SimulateArgs& args, const io::LoadOptions& load) {
+  Json json = args.problem_json;
+  for (const auto& assignment : args.overrides) io::ApplyOverride(json, assignment);
+  return io::LoadProblemJson(std::move(json), args.problem, load);
+}
+
 }  // namespace
 
 RunOutcome RunController(const io::Problem& problem, io::NamedController& named) {
@@ -85,7 +91,7 @@ RunOutcome RunController(const io::Problem& problem, io::NamedController& named)
   return {run, recorder.ToCsv()};
 }
 
-Json Simulate(const SimulateArgs& args) {
+SimulateOutput RunSimulation(const SimulateArgs& args) {
   io::OutputSet out;
   // Inline KFOSMC recipes: collect on the simulated plant, identify, and keep both beside the report.
   Json recipes = Json::object();
@@ -106,7 +112,8 @@ Json Simulate(const SimulateArgs& args) {
                            {"collect", data.summary}};
     return std::make_shared<const koopman::KoopmanModel>(result.model);
   };
-  io::Problem problem = io::LoadProblem(args.problem, args.overrides, load);
+  io::Problem problem = args.problem_json.is_null() ? io::LoadProblem(args.problem, args.overrides, load)
+                                                    : LoadProblemFromJson(args, load);
   Json report;
   report["koopctl_version"] = kVersion;
   report["command"] = "simulate";
@@ -119,8 +126,13 @@ Json Simulate(const SimulateArgs& args) {
     report["runs"].push_back(std::move(outcome.summary));
   }
   out.AddJson(args.out / "report.json", report);
-  out.Commit();
-  return report;
+  return {std::move(report), std::move(out)};
+}
+
+Json Simulate(const SimulateArgs& args) {
+  SimulateOutput output = RunSimulation(args);
+  output.files.Commit();
+  return std::move(output.report);
 }
 
 }  // namespace koopctl::app

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <set>
 
 #include "koopctl/core/config.hpp"
@@ -47,11 +48,11 @@ bool CsvTable::HasColumn(const std::string& name) const {
   return false;
 }
 
-CsvTable ReadCsv(const std::filesystem::path& path) {
+namespace {
+
+CsvTable ParseCsvStream(std::istream& in, std::string source) {
   CsvTable table;
-  table.source = path.string();
-  std::ifstream in(path);
-  KOOPCTL_THROW_UNLESS(in.good(), table.source << ": cannot open the file");
+  table.source = std::move(source);
   std::string line;
   long line_no = 0;
   bool have_header = false;
@@ -94,6 +95,19 @@ CsvTable ReadCsv(const std::filesystem::path& path) {
   KOOPCTL_THROW_UNLESS(have_header, table.source << ": no header row");
   KOOPCTL_THROW_UNLESS(table.rows() > 0, table.source << ": no data rows after the header");
   return table;
+}
+
+}  // namespace
+
+CsvTable ReadCsv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  KOOPCTL_THROW_UNLESS(in.good(), path.string() << ": cannot open the file");
+  return ParseCsvStream(in, path.string());
+}
+
+CsvTable ParseCsv(const std::string& text, std::string source) {
+  std::istringstream in(text);
+  return ParseCsvStream(in, std::move(source));
 }
 
 std::string FormatDouble(double v) {

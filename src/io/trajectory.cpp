@@ -45,12 +45,20 @@ koopman::Trajectories ReadTrajectories(const std::vector<std::filesystem::path>&
                                        const std::vector<std::string>& state_names,
                                        const std::vector<std::string>& input_names) {
   KOOPCTL_THROW_UNLESS(!files.empty(), "identify: expected at least one data file");
+  std::vector<CsvTable> tables;
+  for (const auto& file : files) tables.push_back(ReadDataTable(file));
+  return TrajectoriesFromTables(tables, state_names, input_names);
+}
+
+koopman::Trajectories TrajectoriesFromTables(const std::vector<CsvTable>& tables,
+                                             const std::vector<std::string>& state_names,
+                                             const std::vector<std::string>& input_names) {
+  KOOPCTL_THROW_UNLESS(!tables.empty(), "identify: expected at least one data table");
   koopman::Trajectories out;
   out.state_names = state_names;
   out.input_names = input_names;
   std::string dt_source;
-  for (const auto& file : files) {
-    const CsvTable table = ReadDataTable(file);
+  for (const auto& table : tables) {
     out.source += (out.source.empty() ? "" : ", ") + table.source;
     const auto& t = table.columns[table.Column("t")];
     std::vector<const std::vector<double>*> state_cols, input_cols;

@@ -217,4 +217,15 @@ KoopmanModel KoopmanModel::FromJson(const nlohmann::json& json, const std::strin
                       std::move(A), std::move(B), std::move(C), json.value("fit", nlohmann::json::object()), source);
 }
 
+MatrixX KoopmanModel::Rollout(const VectorX& x_aug, const MatrixX& u) const {
+  KOOPCTL_DEMAND(x_aug.size() == augmented_dim() && u.cols() == input_dim());
+  MatrixX x(u.rows(), state_dim());
+  VectorX z = Lift(x_aug);
+  for (long j = 0; j < u.rows(); ++j) {
+    z = StepLifted(z, u.row(j).transpose());
+    x.row(j) = (C_ * z).transpose();
+  }
+  return x;
+}
+
 }  // namespace koopctl::koopman

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "koopctl/core/config.hpp"
+#include "koopctl/io/output.hpp"
 #include "koopctl/io/problem.hpp"
 
 namespace koopctl::app {
@@ -18,6 +19,9 @@ struct SimulateArgs {
   std::vector<std::string> controllers;  ///< subset by name; empty = all
   std::vector<std::string> overrides;    ///< --set path=value
   std::filesystem::path out;             ///< output folder
+  /// When not null, the problem itself (overrides not yet applied); `problem` then only names it
+  /// in messages and anchors its relative paths.
+  Json problem_json;
 };
 
 /// One closed-loop run of a problem's controller, with its metrics (the report's `runs` entry).
@@ -28,6 +32,15 @@ struct RunOutcome {
 
 /// Simulates one controller of a loaded problem.
 RunOutcome RunController(const io::Problem& problem, io::NamedController& controller);
+
+/// What `simulate` writes, staged: the report and every file (report.json, <run>.csv, and the
+/// data and model of inline KFOSMC recipes), keyed by their paths under `out`.
+struct SimulateOutput {
+  Json report;
+  io::OutputSet files;
+};
+/// Loads, validates and runs everything, writing nothing.
+SimulateOutput RunSimulation(const SimulateArgs& args);
 
 /// `koopctl simulate`: writes out/report.json and out/<run>.csv. Returns the report.
 Json Simulate(const SimulateArgs& args);

@@ -25,6 +25,8 @@ struct CsvTable {
 /// Throws InputError on a missing file, an empty table, duplicate or empty column names, ragged
 /// rows, or cells that are not finite numbers.
 CsvTable ReadCsv(const std::filesystem::path& path);
+/// As ReadCsv, on CSV text already in memory; `source` names it in messages.
+CsvTable ParseCsv(const std::string& text, std::string source);
 
 /// The shortest decimal that reads back as the same double (deterministic output bytes).
 std::string FormatDouble(double v);

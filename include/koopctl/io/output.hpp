@@ -20,6 +20,8 @@ class OutputSet {
   /// Creates missing folders and moves every staged file into place. Throws RunError on I/O
   /// failure (already renamed files stay; temporaries are removed).
   void Commit();
+  /// The staged files, in the order they were added.
+  const std::vector<std::pair<std::filesystem::path, std::string>>& files() const { return files_; }
 
  private:
   std::vector<std::pair<std::filesystem::path, std::string>> files_;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "koopctl/core/csv.hpp"
 #include "koopctl/koopman/trajectories.hpp"
 #include "koopctl/sim/simulation.hpp"
 
@@ -27,12 +28,16 @@ class TrajectoryRecorder {
   std::string body_;
 };
 
-/// Reads trajectory CSVs for identification: the named state and input columns (any order in the
+/// Reads trajectory files (CSV or MATLAB, io/data_table.hpp) for identification: the named state and input columns (any order in the
 /// file), split into episodes by the optional integer `episode` column (each file starts new
 /// episodes). Within an episode time must increase with one uniform step, the same in every file
 /// (relative tolerance 1e-6). Errors name the file, line and column.
 koopman::Trajectories ReadTrajectories(const std::vector<std::filesystem::path>& files,
                                        const std::vector<std::string>& state_names,
                                        const std::vector<std::string>& input_names);
+/// As ReadTrajectories, on tables already read (or built in memory, as the Python module does).
+koopman::Trajectories TrajectoriesFromTables(const std::vector<CsvTable>& tables,
+                                             const std::vector<std::string>& state_names,
+                                             const std::vector<std::string>& input_names);
 
 }  // namespace koopctl::io

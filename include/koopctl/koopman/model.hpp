@@ -44,6 +44,9 @@ class KoopmanModel {
   VectorX PredictState(const VectorX& x_aug, const VectorX& u) const;
   /// x_{k+1} = f0 + G u exactly (φ is linear in u): f0 = C A ψ(x̃) (n), G = C B ∂φ/∂u (n x m).
   void AffineStep(const VectorX& x_aug, VectorX* f0, MatrixX* G) const;
+  /// The open-loop rollout that validation scores: z_0 = ψ(x̃_0), z_{j+1} = StepLifted(z_j, u_j),
+  /// row j of the result x_{j+1} = C z_{j+1}, for the rows u_0 .. u_{N-1} of `u` (N x input_dim).
+  MatrixX Rollout(const VectorX& x_aug, const MatrixX& u) const;
   /// x̃ from the last delay() + 1 rows of `history` (rows = samples, oldest first, n columns).
   VectorX AugmentState(const MatrixX& history) const;
 
