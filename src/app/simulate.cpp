@@ -1,9 +1,11 @@
 #include <cmath>
+#include <sstream>
 
 #include "koopctl/app/collect.hpp"
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/identify.hpp"
 #include "koopctl/control/controllers/kfosmc.hpp"
+#include "koopctl/core/resources.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/io/trajectory.hpp"
 #include "koopctl/report/metrics.hpp"
@@ -58,11 +60,36 @@ io::Problem LoadProblemFromJson(const SimulateArgs& args, const io::LoadOptions&
 
 }  // namespace
 
+namespace {
+
+// Control samples per trajectory row. Clamped before the conversion: record_period /
+// control_period may exceed every integer.
+long RowStride(const io::Problem& problem) {
+  const auto& sim = problem.simulation;
+  const double per_row = std::min(problem.record_period / sim.control_period, static_cast<double>(sim.samples() + 1));
+  return std::max(1L, static_cast<long>(std::llround(per_row)));
+}
+
+// The trajectory CSVs are held in memory until the outputs are committed: refuse a problem whose
+// rows would not fit before any run starts. A row is at most about 24 bytes per number (shortest
+// round-trip decimals and a comma).
+void CheckTrajectoryMemory(const io::Problem& problem) {
+  const double rows = static_cast<double>(problem.simulation.samples() / RowStride(problem) + 1);
+  double bytes = 0;
+  for (const auto& named : problem.controllers) {
+    bytes += rows * 24.0 * static_cast<double>(9 + named.controller->SignalNames().size());
+  }
+  std::ostringstream what;
+  what << problem.controllers.size() << " trajectories of " << rows << " rows";
+  CheckMemory(bytes, problem.source + ": simulation.record_period", what.str());
+}
+
+}  // namespace
+
 RunOutcome RunController(const io::Problem& problem, io::NamedController& named) {
   auto& controller = *named.controller;
   const auto& sim = problem.simulation;
-  const long stride =
-      std::max(1L, static_cast<long>(std::llround(problem.record_period / sim.control_period)));
+  const long stride = RowStride(problem);
   io::TrajectoryRecorder recorder(controller.SignalNames(), stride);
   report::MetricsAccumulator metrics(problem.error_times);
   const std::vector<sim::Observer> observers{metrics.AsObserver(), recorder.AsObserver()};
@@ -92,16 +119,20 @@ RunOutcome RunController(const io::Problem& problem, io::NamedController& named)
 }
 
 SimulateOutput RunSimulation(const SimulateArgs& args) {
+  // Without an output folder (the Python module) nothing will be written, so nothing to guard.
+  const bool writes = !args.out.empty();
+  if (writes && args.problem_json.is_null()) io::GuardOutputs({args.problem}, {args.out});
   io::OutputSet out;
   // Inline KFOSMC recipes: collect on the simulated plant, identify, and keep both beside the report.
   Json recipes = Json::object();
   io::LoadOptions load;
   load.only = args.controllers;
-  load.build_model = [&](ConfigNode& recipe, const model::ManipulatorPlant& plant) {
+  load.build_model = [&](ConfigNode& recipe, const model::ManipulatorPlant& plant,
+                         const sim::SimOptions& integration) {
     const std::string controller = recipe.path().substr(std::string("controllers.").size(),
                                                         recipe.path().rfind('.') - std::string("controllers.").size());
     ConfigNode collect = recipe.Child("collect");
-    CollectedData data = CollectData(plant, collect, sim::SimOptions{});
+    CollectedData data = CollectData(plant, collect, integration);
     ConfigNode identify = recipe.Child("identify");
     const auto config = koopman::IdentifyConfig::FromJson(identify.json(), identify.Location());
     recipe.Finish();
@@ -114,6 +145,8 @@ SimulateOutput RunSimulation(const SimulateArgs& args) {
   };
   io::Problem problem = args.problem_json.is_null() ? io::LoadProblem(args.problem, args.overrides, load)
                                                     : LoadProblemFromJson(args, load);
+  if (writes) io::GuardOutputs(io::ProblemFiles(problem), {args.out});
+  CheckTrajectoryMemory(problem);
   Json report;
   report["koopctl_version"] = kVersion;
   report["command"] = "simulate";
