@@ -8,12 +8,15 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/identify.hpp"
+#include "koopctl/app/tune.hpp"
 #include "koopctl/core/csv.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/io/data_table.hpp"
@@ -188,6 +191,22 @@ py::dict Validate(const Model& model, py::handle data, const std::vector<int>& h
   return ToPython(Json{{"results", results}}).cast<py::dict>();
 }
 
+py::dict Tune(py::handle problem, const std::string& controller, std::optional<long> budget,
+              std::optional<std::uint64_t> seed, std::vector<std::string> overrides, std::optional<int> threads) {
+  app::TuneArgs args;
+  args.problem = py::module_::import("os").attr("fspath")(problem).cast<std::string>();
+  args.controller = controller;
+  args.budget = budget;
+  args.seed = seed;
+  args.overrides = std::move(overrides);
+  args.threads = threads;
+  args.quiet = true;
+  app::TuneOutput output = app::RunTuning(args);
+  py::dict result = ToPython(output.result).cast<py::dict>();
+  result["tuned_problem"] = ToPython(output.tuned_problem);
+  return result;
+}
+
 // --- the model -------------------------------------------------------------------------------------
 
 VectorX StateVector(const Model& m, const Eigen::Ref<const VectorX>& x) {
@@ -256,4 +275,6 @@ PYBIND11_MODULE(_koopctl, m) {
   m.def("simulate", &Simulate, py::arg("problem"), py::arg("controllers"), py::arg("overrides"));
   m.def("identify", &Identify, py::arg("data"), py::arg("config"));
   m.def("validate", &Validate, py::arg("model"), py::arg("data"), py::arg("horizons"));
+  m.def("tune", &Tune, py::arg("problem"), py::arg("controller"), py::arg("budget"), py::arg("seed"),
+        py::arg("overrides"), py::arg("threads"));
 }

@@ -15,7 +15,7 @@ Data arguments (``data``) take any of:
 from ._koopctl import InputError, Model, RunError, __version__
 from . import _koopctl
 
-__all__ = ["InputError", "RunError", "Model", "simulate", "identify", "validate", "load_model",
+__all__ = ["InputError", "RunError", "Model", "simulate", "identify", "validate", "tune", "load_model",
            "KoopmanEstimator", "__version__"]
 
 
@@ -59,6 +59,22 @@ def validate(model, data, horizons=(1,)):
     if isinstance(horizons, int):
         horizons = [horizons]
     return _koopctl.validate(model, data, list(horizons))
+
+
+def tune(problem, controller, budget=None, seed=None, overrides=None, threads=None):
+    """Tune a controller's gains with NLopt, as ``koopctl tune PROBLEM --controller NAME``.
+
+    problem: a path to a problem file with a ``tuning`` block for ``controller`` (its parameters,
+        bounds, algorithm or chain, constraints, aggregate over scenarios; see README "Tuning").
+    budget, seed: replace ``tuning.budget`` and ``tuning.seed`` (``--budget``, ``--seed``).
+    overrides: ``"path=value"`` strings, as ``--set``. threads: as ``--threads`` (default: the
+        core count; the result is the same for every count).
+
+    Returns the content of tune.json (status, feasible, constraints, initial, best, history,
+    scenarios, timing) and ``tuned_problem``: the problem with the best gains, as
+    tuned_problem.json. An infeasible best point is a result (status ``INFEASIBLE``).
+    """
+    return _koopctl.tune(problem, controller, budget, seed, list(overrides or []), threads)
 
 
 def load_model(path):

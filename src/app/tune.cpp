@@ -147,8 +147,9 @@ Json Outline(const TuneArgs& args, const tune::TuningProblem& t, const tune::Tun
 
 }  // namespace
 
-Json Tune(const TuneArgs& args) {
-  io::GuardOutputs({args.problem}, {args.out});
+TuneOutput RunTuning(const TuneArgs& args) {
+  // Without an output folder (the Python module) nothing will be written, so nothing to guard.
+  if (!args.out.empty()) io::GuardOutputs({args.problem}, {args.out});
   const Clock::time_point start = Clock::now();
   const int threads = args.threads.value_or(tbb::info::default_concurrency());
   KOOPCTL_THROW_UNLESS(threads >= 1, "--threads: expected >= 1, got " << threads);
@@ -214,8 +215,13 @@ Json Tune(const TuneArgs& args) {
   out.AddJson(args.out / "report.json", report);
   if (!t.model_json().is_null()) out.AddJson(args.out / model_file, t.model_json());
   out.Add(args.out / trajectory, std::move(run.trajectory));
-  out.Commit();
-  return result;
+  return {std::move(result), std::move(tuned), std::move(out)};
+}
+
+Json Tune(const TuneArgs& args) {
+  TuneOutput output = RunTuning(args);
+  output.files.Commit();
+  return std::move(output.result);
 }
 
 }  // namespace koopctl::app

@@ -167,6 +167,18 @@ def test_estimator_grid_search(arm_data):
     del sklearn
 
 
+def test_tune_returns_the_cli_tune_json(tmp_path):
+    problem = os.path.join(SOURCE, "problems", "tune_pid.json")
+    result = koopctl.tune(problem, "pid", budget=8, seed=3, threads=1)
+    cli("tune", problem, "--controller", "pid", "--budget", 8, "--seed", 3, "--threads", 1, "--quiet",
+        "--out", tmp_path)
+    reference = json.loads((tmp_path / "tune.json").read_text())
+    for key in ("status", "best", "initial", "history", "constraints", "evaluations"):
+        assert result[key] == reference[key], key
+    tuned = json.loads((tmp_path / "tuned_problem.json").read_text())
+    assert result["tuned_problem"]["controllers"]["pid"] == tuned["controllers"]["pid"]
+
+
 def test_docstrings_say_what_the_cli_says():
     assert "koopctl identify" in koopctl.identify.__doc__
     assert "--set" in koopctl.simulate.__doc__

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "koopctl/core/config.hpp"
+#include "koopctl/io/output.hpp"
 #include "koopctl/model/manipulator_plant.hpp"
 #include "koopctl/sim/simulation.hpp"
 
@@ -51,6 +52,15 @@ struct TuneArgs {
 Json RunModelRecipe(ConfigNode& recipe, const model::ManipulatorPlant& plant, const sim::SimOptions& integration);
 
 /// `koopctl tune`: writes the outputs above and returns tune.json.
+/// What `tune` writes, staged: tune.json's content, the tuned problem, and every file under `out`.
+struct TuneOutput {
+  Json result;
+  Json tuned_problem;
+  io::OutputSet files;
+};
+/// Tunes and builds every output, writing nothing.
+TuneOutput RunTuning(const TuneArgs& args);
+
 Json Tune(const TuneArgs& args);
 
 }  // namespace koopctl::app
