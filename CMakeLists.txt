@@ -13,6 +13,7 @@ find_package(Ceres 2.1 REQUIRED)
 find_package(NLopt 2.7 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+find_package(TBB REQUIRED)
 
 # Warnings live on an interface target so that every koopctl target gets the same set.
 add_library(koopctl_warnings INTERFACE)
@@ -25,7 +26,7 @@ target_compile_features(koopctl PUBLIC cxx_std_20)
 target_include_directories(koopctl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(koopctl
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE Ceres::ceres NLopt::nlopt koopctl_warnings)
+  PRIVATE Ceres::ceres NLopt::nlopt TBB::tbb koopctl_warnings)
 set(KOOPCTL_MODULES core model fractional koopman control sim report io tune app)
 foreach(module IN LISTS KOOPCTL_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/sources.cmake)

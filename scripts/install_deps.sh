@@ -7,6 +7,8 @@ packages=(
   libeigen3-dev libceres-dev libsuitesparse-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
+  libtbb-dev
+  python3 python3-pytest python3-numpy python3-pandas
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -19,3 +19,17 @@ endforeach()
 if(KOOPCTL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# Checks against independent Python tools (Debian's python3-pytest, -numpy, -pandas, installed by
+# scripts/install_deps.sh): a missing module fails the test rather than skipping it.
+# Debian's /usr/bin/python3 is the one those packages install into, even when a pyenv or venv
+# python3 comes first on PATH.
+find_program(KOOPCTL_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT KOOPCTL_PYTHON3)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  set(KOOPCTL_PYTHON3 ${Python3_EXECUTABLE})
+endif()
+add_test(NAME python.identify
+  COMMAND ${KOOPCTL_PYTHON3} -m pytest -q -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python.identify PROPERTIES TIMEOUT 600
+  ENVIRONMENT "KOOPCTL_BINARY=$<TARGET_FILE:koopctl_cli>;KOOPCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

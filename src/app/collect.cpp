@@ -9,6 +9,7 @@
 #include "koopctl/core/random.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/io/problem.hpp"
+#include "koopctl/version.hpp"
 
 namespace koopctl::app {
 namespace {
@@ -75,9 +76,9 @@ CollectedData CollectData(const model::ManipulatorPlant& plant, ConfigNode& node
   out.data.state_names = {"q1", "q2", "dq1", "dq2"};
   out.data.input_names = {"tau1", "tau2"};
   out.data.source = node.source() + ": collect";
+  // Header on the first line (pandas and numpy read it with defaults); provenance goes in the
+  // sidecar FILE.csv.json (Provenance below).
   std::ostringstream csv;
-  csv << "# koopctl collect: " << episodes << " episodes x " << samples << " samples, sample_time "
-      << FormatDouble(dt) << " s, seed " << seed << "\n";
   csv << "t,q1,q2,dq1,dq2,tau1,tau2,episode\n";
   std::shared_ptr<const model::ManipulatorPlant> shared_plant = plant.Clone();
   for (long e = 0; e < episodes; ++e) {
@@ -113,6 +114,22 @@ CollectedData CollectData(const model::ManipulatorPlant& plant, ConfigNode& node
   return out;
 }
 
+Json Provenance(const CollectedData& collected, const std::string& command, const std::string& problem) {
+  Json p = collected.summary;
+  p["koopctl_version"] = kVersion;
+  p["command"] = command;
+  p["problem"] = problem;
+  p["columns"] = {"t", "q1", "q2", "dq1", "dq2", "tau1", "tau2", "episode"};
+  p["note"] = "provenance of the CSV beside this file; each episode draws from the stream SubSeed(seed, episode)";
+  return p;
+}
+
+std::filesystem::path SidecarPath(const std::filesystem::path& csv) {
+  std::filesystem::path sidecar = csv;
+  sidecar += ".json";  // appended in place: GCC 12 warns falsely (-Wrestrict) on string + ".json"
+  return sidecar;
+}
+
 Json Collect(const CollectArgs& args) {
   io::LoadOptions load;
   load.build_controllers = false;
@@ -121,7 +138,11 @@ Json Collect(const CollectArgs& args) {
   KOOPCTL_THROW_UNLESS(top.Has("collect"), problem.source << ": collect: missing; `koopctl collect` needs a collect block");
   ConfigNode node = top.Child("collect");
   CollectedData collected = CollectData(*problem.plant, node, problem.simulation);
+  std::string command = "koopctl collect " + args.problem.string();
+  for (const auto& o : args.overrides) command += " --set " + o;
+  command += " --out " + args.out.string();
   io::OutputSet out;
+  out.AddJson(SidecarPath(args.out), Provenance(collected, command, args.problem.string()));
   out.Add(args.out, std::move(collected.csv));
   out.Commit();
   return collected.summary;

@@ -1,5 +1,10 @@
 #include "koopctl/app/identify.hpp"
 
+#include <chrono>
+#include <cmath>
+
+#include "koopctl/core/csv.hpp"
+#include "koopctl/core/error.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/io/trajectory.hpp"
 #include "koopctl/koopman/validate.hpp"
@@ -26,16 +31,58 @@ Json ModelReport(const koopman::IdentifyResult& result) {
   fit["regressors"] = result.regressors;
   fit["residual_rms"] = result.residual_rms;
   fit["rank"] = result.rank;
+  fit["effective_rank"] = result.effective_rank;
   return model;
 }
 
+std::string LiftedCsv(const koopman::KoopmanModel& model, const koopman::Trajectories& data) {
+  const int p = model.lifted_dim(), q = model.feature_dim(), d = model.delay();
+  std::string csv = "episode";
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
+  for (int i = 0; i < p; ++i) csv.append(",z").append(std::to_string(i));
+  for (int i = 0; i < q; ++i) csv.append(",phi").append(std::to_string(i));
+  csv += '\n';
+  for (size_t e = 0; e < data.states.size(); ++e) {
+    const MatrixX& X = data.states[e];
+    for (long k = d; k < X.rows(); ++k) {
+      const VectorX x_aug = model.AugmentState(X.topRows(k + 1));
+      const VectorX u = data.inputs.empty() ? VectorX() : VectorX(data.inputs[e].row(k).transpose());
+      const VectorX z = model.Lift(x_aug), phi = model.InputFeatures(x_aug, u);
+      csv += std::to_string(e);
+      for (double v : z) csv.append(",").append(FormatDouble(v));
+      for (double v : phi) csv.append(",").append(FormatDouble(v));
+      csv += '\n';
+    }
+  }
+  return csv;
+}
+
+koopman::TimeOptions ModelTimeOptions(const koopman::KoopmanModel& model) {
+  koopman::TimeOptions time;
+  const Json& t = model.fit().value("time", Json::object());
+  if (t.contains("tolerance") && t["tolerance"].is_number()) time.tolerance = t["tolerance"].get<double>();
+  if (t.value("resample", "none") == "linear") time.resample = koopman::Resample::kLinear;
+  return time;
+}
+
 Json Identify(const IdentifyArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
   const Json config_json = ReadJsonFile(args.config);
   const auto config = koopman::IdentifyConfig::FromJson(config_json, args.config.string());
   const koopman::Trajectories data =
-      io::ReadTrajectories(args.data, StateColumns(config), InputColumns(config));
-  const koopman::IdentifyResult result = koopman::Identify(data, config);
+      io::ReadTrajectories(args.data, StateColumns(config), InputColumns(config), config.time);
+  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  koopman::IdentifyResult result = koopman::Identify(data, config);
+  // Reading the CSVs is a phase of the command, ahead of Identify's own.
+  Json timing = {{"read_s", read_s}};
+  timing.update(result.timing);
+  result.timing = timing;
+  result.seconds += read_s;
   Json model = ModelReport(result);
+  // Wall times, as the summary prints them: the one part of the file that differs between runs
+  // (models written inside simulate and reproduce leave them out to stay byte-reproducible).
+  model["fit"]["timing"] = result.timing;
+  model["fit"]["seconds"] = result.seconds;
   // Provenance lives under "fit": the model loader accepts only the model's own keys elsewhere.
   Json files = Json::array();
   for (const auto& d : args.data) files.push_back(d.string());
@@ -44,16 +91,46 @@ Json Identify(const IdentifyArgs& args) {
   model["fit"]["koopctl_version"] = kVersion;
   io::OutputSet out;
   out.AddJson(args.out, model);
+  if (!args.lifted.empty()) {
+    out.Add(args.lifted, LiftedCsv(result.model, data));
+    std::filesystem::path names = args.lifted;
+    names += ".json";
+    out.AddJson(names,
+                {{"koopctl_version", kVersion}, {"model", args.out.string()}, {"data", model["fit"]["data"]},
+                 {"z_names", result.model.lifted_names()}, {"phi_names", model["feature_names"]},
+                 {"note", "row k: episode, z = ψ(x̃_k) (z0..), φ_k = [u_k, ψ_u(x_k) ⊗ u_k] (phi0..) for every usable "
+                          "sample k >= delay; snapshot pairs are consecutive rows of one episode"}});
+  }
   out.Commit();
+  if (args.log) *args.log << "koopctl identify: " << result.Summary();
   return model;
 }
 
 Json Validate(const ValidateArgs& args) {
   const Json model_json = ReadJsonFile(args.model);
   const auto model = koopman::KoopmanModel::FromJson(model_json, args.model.string());
-  const koopman::Trajectories data =
-      io::ReadTrajectories(args.data, model.state_names(), model.input_names());
-  const koopman::ValidationResult result = koopman::Validate(model, data, args.horizon);
+  const koopman::TimeOptions time = ModelTimeOptions(model);
+  const koopman::Trajectories data = io::ReadTrajectories(args.data, model.state_names(), model.input_names(), time);
+  KOOPCTL_THROW_UNLESS(std::abs(data.dt - model.dt()) <= time.tolerance * model.dt(),
+                       data.source << ": t: mean step " << FormatDouble(data.dt) << " s differs from the model's dt "
+                                   << FormatDouble(model.dt()) << " s (" << args.model.string()
+                                   << ") by more than time.tolerance " << time.tolerance);
+  std::string predictions;
+  koopman::PredictionSink sink;
+  if (!args.predictions.empty()) {
+    predictions = "episode,start,horizon,t";
+    for (const auto& name : model.state_names()) predictions.append(",").append(name).append("_pred");
+    for (const auto& name : model.state_names()) predictions.append(",").append(name).append("_true");
+    predictions += '\n';
+    sink = [&](size_t episode, long start, int horizon, const VectorX& predicted, const VectorX& truth) {
+      predictions += std::to_string(episode) + ',' + std::to_string(start) + ',' + std::to_string(horizon) + ',' +
+                     FormatDouble(static_cast<double>(start + horizon) * data.dt);
+      for (double v : predicted) predictions += ',' + FormatDouble(v);
+      for (double v : truth) predictions += ',' + FormatDouble(v);
+      predictions += '\n';
+    };
+  }
+  const koopman::ValidationResult result = koopman::Validate(model, data, args.horizons, sink);
   Json report = result.ToJson();
   report["koopctl_version"] = kVersion;
   report["command"] = "validate";
@@ -62,6 +139,12 @@ Json Validate(const ValidateArgs& args) {
   for (const auto& d : args.data) files.push_back(d.string());
   report["data"] = files;
   io::OutputSet out;
+  if (!args.predictions.empty()) {
+    // Relative to the report's folder when beside it, so `koopctl plot` finds it after a move.
+    const auto rel = std::filesystem::relative(args.predictions, args.out.parent_path().empty() ? "." : args.out.parent_path());
+    report["predictions"] = rel.empty() ? args.predictions.string() : rel.string();
+    out.Add(args.predictions, std::move(predictions));
+  }
   out.AddJson(args.out, report);
   out.Commit();
   return report;

@@ -13,6 +13,7 @@
 #include "koopctl/core/error.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/report/gnuplot.hpp"
+#include "plot_validation.hpp"
 
 namespace koopctl::app {
 namespace {
@@ -300,18 +301,25 @@ Json Plot(const PlotArgs& args) {
                        args.out.string() << ": --out must name a folder below the root");
   KOOPCTL_THROW_UNLESS(!fs::exists(out) || fs::is_directory(out),
                        args.out.string() << ": --out exists and is not a folder");
-  const std::vector<Run> runs = LoadRuns(args.report, report, out);
-  const std::string source = ScriptPath(args.report, out);
-
   const std::string terminal = report::PngTerminal();
-  std::vector<std::pair<Figure, Rendered>> figures;
-  for (const Figure& f : Figures()) {
-    std::vector<const Run*> shown;
-    for (const Run& run : runs) {
-      if (!f.optional || run.table.HasColumn(f.column)) shown.push_back(&run);
+  std::vector<internal::FigureScript> figures;
+  if (report.is_object() && report.value("command", "") == "validate") {
+    figures = internal::ValidationFigures(args.report, report, terminal,
+                                          [&](const fs::path& file) { return ScriptPath(file, out); });
+  } else {
+    const std::vector<Run> runs = LoadRuns(args.report, report, out);
+    const std::string source = ScriptPath(args.report, out);
+    for (const Figure& f : Figures()) {
+      std::vector<const Run*> shown;
+      for (const Run& run : runs) {
+        if (!f.optional || run.table.HasColumn(f.column)) shown.push_back(&run);
+      }
+      if (shown.empty()) continue;
+      Rendered r = Draw(f, shown, runs, terminal, source);
+      figures.push_back({f.name, std::move(r.script), std::move(r.caption)});
     }
-    if (!shown.empty()) figures.emplace_back(f, Draw(f, shown, runs, terminal, source));
   }
+  const std::string source = ScriptPath(args.report, out);
 
   ScratchFolder scratch(out);
   // loadpath: a CSV inside DIR itself (plot --out the report's folder) is then found from the
@@ -322,14 +330,14 @@ Json Plot(const PlotArgs& args) {
   md << "# Figures\n\nFrom `" << source << "` by `koopctl plot`. Each figure has its gnuplot script "
      << "beside it; re-run one from this folder with `gnuplot NAME.gp`.\n\n";
   Json summary = {{"figures", Json::array()}};
-  for (const auto& [f, rendered] : figures) {
+  for (const auto& f : figures) {
     const std::string gp = f.name + ".gp", png = f.name + ".png";
-    std::ofstream(scratch.path() / gp, std::ios::binary) << rendered.script;
+    std::ofstream(scratch.path() / gp, std::ios::binary) << f.script;
     report::RenderScript(scratch.path(), gp, pre);
-    outputs.Add(out / gp, rendered.script);
+    outputs.Add(out / gp, f.script);
     outputs.Add(out / png, ReadBytes(scratch.path() / png));
-    md << "- [" << png << "](" << png << ") ([script](" << gp << ")): " << rendered.caption << "\n";
-    summary["figures"].push_back({{"name", f.name}, {"png", png}, {"script", gp}, {"caption", rendered.caption}});
+    md << "- [" << png << "](" << png << ") ([script](" << gp << ")): " << f.caption << "\n";
+    summary["figures"].push_back({{"name", f.name}, {"png", png}, {"script", gp}, {"caption", f.caption}});
   }
   outputs.Add(out / "figures.md", md.str());
   outputs.Commit();

@@ -100,6 +100,9 @@ Json Simulate(const SimulateArgs& args) {
     const auto config = koopman::IdentifyConfig::FromJson(identify.json(), identify.Location());
     recipe.Finish();
     const koopman::IdentifyResult result = koopman::Identify(data.data, config);
+    out.AddJson(SidecarPath(args.out / (controller + "_data.csv")),
+                Provenance(data, "koopctl simulate " + args.problem.string() + " (inline recipe of " + controller + ")",
+                           args.problem.string()));
     out.Add(args.out / (controller + "_data.csv"), std::move(data.csv));
     out.AddJson(args.out / (controller + "_model.json"), ModelReport(result));
     recipes[controller] = {{"model", controller + "_model.json"}, {"data", controller + "_data.csv"},

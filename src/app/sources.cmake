@@ -2,6 +2,8 @@ target_sources(koopctl PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/collect.cpp
   ${CMAKE_CURRENT_LIST_DIR}/identify.cpp
   ${CMAKE_CURRENT_LIST_DIR}/plot.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/plot_validation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/reproduce.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/select.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulate.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tune.cpp)

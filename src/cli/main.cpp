@@ -10,8 +10,10 @@
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/identify.hpp"
 #include "koopctl/app/reproduce.hpp"
+#include "koopctl/app/select.hpp"
 #include "koopctl/app/plot.hpp"
 #include "koopctl/app/tune.hpp"
+#include "koopctl/koopman/validate.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/version.hpp"
 
@@ -56,13 +58,30 @@ int main(int argc, char** argv) {
   idf->add_option("data", identify.data, "Trajectory CSV files")->required();
   idf->add_option("--config", identify.config, "Identification config (JSON)")->required();
   idf->add_option("--out", identify.out, "Output model (JSON)")->required();
+  bool identify_quiet = false;
+  idf->add_flag("--quiet", identify_quiet, "Do not print the fit's summary on stderr");
+  idf->add_option("--lifted", identify.lifted, "Also write the lifted regressors of every sample (CSV)");
 
   koopctl::app::ValidateArgs validate;
   auto* val = app.add_subcommand("validate", "N-step prediction error of a model on trajectory CSVs");
   val->add_option("model", validate.model, "Model file (JSON)")->required();
   val->add_option("data", validate.data, "Trajectory CSV files")->required();
-  val->add_option("--horizon", validate.horizon, "Prediction horizon N in samples")->check(CLI::Range(1, 100000000));
+  std::string horizons = "1";
+  val->add_option("--horizon", horizons, "Prediction horizons in samples: N, N1,N2,... or A:B")->capture_default_str();
+  val->add_option("--predictions", validate.predictions, "Also write predicted and true states per window (CSV)");
   val->add_option("--out", validate.out, "Output report (JSON)")->required();
+
+  koopctl::app::SelectArgs select;
+  bool select_quiet = false;
+  auto* sel = app.add_subcommand("select", "Choose identification settings by cross-validation over whole episodes");
+  sel->add_option("data", select.data, "Trajectory CSV files")->required();
+  sel->add_option("--config", select.config, "Identification config (JSON): the base of every candidate")->required();
+  sel->add_option("--grid", select.grid, "A key and its candidate values: path=[v1,v2,...] (repeatable)")->required();
+  sel->add_option("--folds", select.folds, "Folds (whole episodes, episode i in fold i mod K)")->capture_default_str()->check(CLI::Range(2, 1000000));
+  sel->add_option("--horizon", select.horizon, "Prediction horizon of the held-out score")->capture_default_str()->check(CLI::Range(1, 100000000));
+  sel->add_option("--threads", select.threads, "Threads (default: every core; same result for any)")->check(CLI::Range(1, 4096));
+  sel->add_flag("--quiet", select_quiet, "Do not print the table on stderr");
+  sel->add_option("--out", select.out, "Output folder")->required();
 
   koopctl::app::ReproduceArgs reproduce;
   auto* rep = app.add_subcommand("reproduce", "The seed paper's study: runs, variants, and a table of its claims");
@@ -97,9 +116,14 @@ int main(int argc, char** argv) {
     } else if (*col) {
       koopctl::app::Collect(collect);
     } else if (*idf) {
+      if (!identify_quiet) identify.log = &std::cerr;
       koopctl::app::Identify(identify);
     } else if (*val) {
+      validate.horizons = koopctl::koopman::ParseHorizons(horizons);
       koopctl::app::Validate(validate);
+    } else if (*sel) {
+      if (!select_quiet) select.log = &std::cerr;
+      koopctl::app::Select(select);
     } else if (*rep) {
       koopctl::app::Reproduce(reproduce);
     } else if (*plt) {

@@ -30,6 +30,11 @@ const std::vector<std::pair<std::string, SolverType>> kSolvers = {
     {"closed_form", SolverType::kClosedForm}, {"ceres", SolverType::kCeres}};
 const std::vector<std::pair<std::string, RegularizationType>> kRegularizations = {
     {"ridge", RegularizationType::kRidge}, {"stls", RegularizationType::kStls}};
+const std::vector<std::pair<std::string, Factorization>> kFactorizations = {
+    {"auto", Factorization::kAuto}, {"ldlt", Factorization::kLdlt}, {"qr", Factorization::kQr}, {"cod", Factorization::kCod}};
+const std::vector<std::pair<std::string, Scaling>> kScalings = {{"none", Scaling::kNone},
+                                                                {"standardize", Scaling::kStandardize}};
+const std::vector<std::pair<std::string, Resample>> kResamples = {{"none", Resample::kNone}, {"linear", Resample::kLinear}};
 const std::vector<std::pair<std::string, LossType>> kLosses = {
     {"squared", LossType::kSquared}, {"huber", LossType::kHuber}, {"cauchy", LossType::kCauchy}};
 
@@ -43,6 +48,10 @@ std::string Name(Enum value, const std::vector<std::pair<std::string, Enum>>& ta
 }  // namespace
 
 std::string ToString(Method method) { return Name(method, kMethods); }
+std::string ToString(Factorization factorization) { return Name(factorization, kFactorizations); }
+std::string ToString(Resample resample) { return Name(resample, kResamples); }
+
+nlohmann::json TimeOptions::ToJson() const { return {{"tolerance", tolerance}, {"resample", ToString(resample)}}; }
 
 void IdentifyConfig::Validate() const {
   const std::string& s = source;
@@ -54,8 +63,12 @@ void IdentifyConfig::Validate() const {
                        s << ": regularization.iterations: expected an integer in [1, 1000], got " << stls_iterations);
   KOOPCTL_THROW_UNLESS(regularization != RegularizationType::kStls || solver == SolverType::kClosedForm,
                        s << ": regularization.type: stls needs solver closed_form, got solver ceres");
-  KOOPCTL_THROW_UNLESS(factorization == "ldlt" || factorization == "qr",
-                       s << ": closed_form.factorization: expected ldlt | qr, got '" << factorization << "'");
+  KOOPCTL_THROW_UNLESS(!lambda_absolute || (std::isfinite(*lambda_absolute) && *lambda_absolute >= 0),
+                       s << ": regularization.lambda_absolute: expected a number >= 0, got " << *lambda_absolute);
+  KOOPCTL_THROW_UNLESS(scale == Scaling::kNone || (solver == SolverType::kClosedForm && method != Method::kDmd),
+                       s << ": scale: standardize needs solver closed_form and method edmd or edmdc");
+  KOOPCTL_THROW_UNLESS(std::isfinite(time.tolerance) && time.tolerance >= 0 && time.tolerance < 0.5,
+                       s << ": time.tolerance: expected a number in [0, 0.5), got " << time.tolerance);
   KOOPCTL_THROW_UNLESS(std::isfinite(loss_scale) && loss_scale > 0,
                        s << ": loss.scale: expected a positive number, got " << loss_scale);
   KOOPCTL_THROW_UNLESS(loss == LossType::kSquared || solver == SolverType::kCeres,
@@ -93,7 +106,7 @@ IdentifyConfig IdentifyConfig::FromJson(const nlohmann::json& json_in, const std
   c.source = source;
   const std::string where = source + ": ";
   CheckKeys(json, {"state", "input", "method", "dictionary", "regularization", "solver", "closed_form", "loss",
-                   "rank", "seed", "ceres", "max_memory_gib"},
+                   "rank", "seed", "ceres", "max_memory_gib", "scale", "time"},
             where);
   if (json.contains("state")) c.state = internal::GetStringList(json, "state", where);
   if (json.contains("input")) c.input = internal::GetStringList(json, "input", where);
@@ -103,9 +116,12 @@ IdentifyConfig IdentifyConfig::FromJson(const nlohmann::json& json_in, const std
   if (json.contains("regularization")) {
     const auto& r = json.at("regularization");
     const std::string key = where + "regularization";
-    CheckKeys(r, {"type", "lambda", "threshold", "iterations"}, key);
+    CheckKeys(r, {"type", "lambda", "lambda_absolute", "threshold", "iterations"}, key);
     if (r.contains("type")) c.regularization = Parse(GetString(r, "type", key), kRegularizations, Join(key, "type"));
+    KOOPCTL_THROW_UNLESS(!(r.contains("lambda") && r.contains("lambda_absolute")),
+                         key << ": give lambda (per sample) or lambda_absolute, not both");
     if (r.contains("lambda")) c.lambda = GetNumber(r, "lambda", key);
+    if (r.contains("lambda_absolute")) c.lambda_absolute = GetNumber(r, "lambda_absolute", key);
     if (r.contains("threshold")) c.threshold = GetNumber(r, "threshold", key);
     if (r.contains("iterations")) c.stls_iterations = GetInt(r, "iterations", key);
     KOOPCTL_THROW_UNLESS(c.regularization == RegularizationType::kStls || !r.contains("threshold"),
@@ -116,7 +132,16 @@ IdentifyConfig IdentifyConfig::FromJson(const nlohmann::json& json_in, const std
     const std::string key = where + "closed_form";
     CheckKeys(json.at("closed_form"), {"factorization"}, key);
     if (json.at("closed_form").contains("factorization"))
-      c.factorization = GetString(json.at("closed_form"), "factorization", key);
+      c.factorization = Parse(GetString(json.at("closed_form"), "factorization", key), kFactorizations,
+                              Join(key, "factorization"));
+  }
+  if (json.contains("scale")) c.scale = Parse(GetString(json, "scale", where), kScalings, where + "scale");
+  if (json.contains("time")) {
+    const auto& t = json.at("time");
+    const std::string key = where + "time";
+    CheckKeys(t, {"tolerance", "resample"}, key);
+    if (t.contains("tolerance")) c.time.tolerance = GetNumber(t, "tolerance", key);
+    if (t.contains("resample")) c.time.resample = Parse(GetString(t, "resample", key), kResamples, Join(key, "resample"));
   }
   if (json.contains("loss")) {
     const auto& l = json.at("loss");
@@ -164,13 +189,17 @@ nlohmann::json IdentifyConfig::ToJson() const {
   if (input) j["input"] = *input;
   j["method"] = ToString(method);
   j["dictionary"] = dictionary;
-  j["regularization"] = {{"type", Name(regularization, kRegularizations)}, {"lambda", lambda}};
+  j["regularization"] = {{"type", Name(regularization, kRegularizations)}};
+  if (lambda_absolute) j["regularization"]["lambda_absolute"] = *lambda_absolute;
+  else j["regularization"]["lambda"] = lambda;
   if (regularization == RegularizationType::kStls) {
     j["regularization"]["threshold"] = threshold;
     j["regularization"]["iterations"] = stls_iterations;
   }
   j["solver"] = Name(solver, kSolvers);
-  j["closed_form"] = {{"factorization", factorization}};
+  j["closed_form"] = {{"factorization", ToString(factorization)}};
+  j["scale"] = Name(scale, kScalings);
+  j["time"] = time.ToJson();
   j["loss"] = {{"type", Name(loss, kLosses)}, {"scale", loss_scale}};
   switch (rank_type) {
     case RankType::kFull: break;

@@ -25,7 +25,9 @@ struct Snapshots {
 struct FitOutput {
   MatrixX W;                 ///< (p + q) x p
   bool converged = true;
-  int rank = 0;
+  int rank = 0;              ///< effective rank of the solve (regressors for a full-rank one)
+  std::string factorization; ///< the one used (auto resolved)
+  double condition_regularized = 0;  ///< of ΘᵀΘ/N + λI (scaled), closed form only
   std::string message;
   nlohmann::json summary = nlohmann::json::object();
 };
@@ -33,9 +35,18 @@ struct FitOutput {
 /// Θ^T Θ (lower triangle filled too) and Θ^T Y summed over episodes.
 void NormalEquations(const Snapshots& s, MatrixX* gram, MatrixX* cross);
 
-FitOutput FitClosedForm(const Snapshots& s, const MatrixX& gram, const MatrixX& cross, const IdentifyConfig& config);
-FitOutput FitCeres(const Snapshots& s, const IdentifyConfig& config);
-FitOutput FitDmd(const Snapshots& s, const IdentifyConfig& config);
+/// Per-regressor standard deviation over the pairs (rms for a constant column; 1 for a zero column).
+VectorX RegressorScales(const Snapshots& s, const MatrixX& gram);
+
+/// `lambda_sum` is λ on the summed problem Σ_k |...|² + λ_sum |W|² (λ per sample times N).
+/// `scale` (empty: none) divides regressor j by scale[j] before the solve; W comes back unscaled.
+FitOutput FitClosedForm(const Snapshots& s, const MatrixX& gram, const MatrixX& cross, const IdentifyConfig& config,
+                        double lambda_sum, const VectorX& scale);
+FitOutput FitCeres(const Snapshots& s, const IdentifyConfig& config, double lambda_sum);
+FitOutput FitDmd(const Snapshots& s, const IdentifyConfig& config, double lambda_sum);
+
+/// The condition number of ΘᵀΘ/N + λI above which `auto` leaves LDLT for the COD.
+constexpr double kAutoConditionLimit = 1e6;
 
 /// Rank chosen from singular values s (descending) for an N x R matrix, per config.rank_*.
 int ChooseRank(const VectorX& singular_values, long rows, long cols, const IdentifyConfig& config);

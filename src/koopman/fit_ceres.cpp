@@ -65,14 +65,14 @@ ceres::LinearSolverType LinearSolver(const std::string& name) {
 
 }  // namespace
 
-FitOutput FitCeres(const Snapshots& s, const IdentifyConfig& config) {
+FitOutput FitCeres(const Snapshots& s, const IdentifyConfig& config, double lambda_sum) {
   const int r = s.regressors();
   int row = 0;
   std::vector<std::unique_ptr<SnapshotResidual>> blocks;
   blocks.reserve(s.pairs);
   for (const auto& f : s.features)
     for (long k = 0; k + 1 < f.cols(); ++k) blocks.push_back(std::make_unique<SnapshotResidual>(&f(0, k), &f(0, k + 1), r, &row));
-  RidgeResidual ridge(r, config.lambda);
+  RidgeResidual ridge(r, lambda_sum);
   std::unique_ptr<ceres::LossFunction> loss;
   if (config.loss == LossType::kHuber) loss = std::make_unique<ceres::HuberLoss>(config.loss_scale);
   if (config.loss == LossType::kCauchy) loss = std::make_unique<ceres::CauchyLoss>(config.loss_scale);
@@ -107,7 +107,7 @@ FitOutput FitCeres(const Snapshots& s, const IdentifyConfig& config) {
   VectorX w = VectorX::Zero(r);
   ceres::Problem problem(problem_options);
   for (const auto& block : blocks) problem.AddResidualBlock(block.get(), loss.get(), w.data());
-  if (config.lambda > 0) problem.AddResidualBlock(&ridge, nullptr, w.data());
+  if (lambda_sum > 0) problem.AddResidualBlock(&ridge, nullptr, w.data());
   for (row = 0; row < s.p; ++row) {
     w.setZero();  // zero start: no closed-form hint, so the two solvers are independent
     ceres::Solver::Summary summary;

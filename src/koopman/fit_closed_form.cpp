@@ -1,10 +1,12 @@
 // Closed-form ridge / STLS fits and the DMD fit (truncated SVD).
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "fit.hpp"
 #include "koopctl/core/error.hpp"
@@ -26,14 +28,58 @@ void Stack(const Snapshots& s, MatrixX* theta, MatrixX* y) {
   }
 }
 
-// Ridge solve (G + λI) W = H by LDLT; the LDLT of a semidefinite matrix tolerates λ = 0 with an
-// exactly rank-deficient G no better than any normal-equation method: use qr or a λ > 0 then.
-MatrixX RidgeSolve(const MatrixX& gram, const MatrixX& cross, double lambda) {
-  MatrixX g = gram;
-  g.diagonal().array() += lambda;
-  Eigen::LDLT<MatrixX> ldlt(g);
-  KOOPCTL_DEMAND(ldlt.info() == Eigen::Success);
-  return ldlt.solve(cross);
+// The stacked least-squares system of the per-sample ridge problem, scaled: rows Θ D⁻¹/√N over
+// rows √λ I, targets Y/√N over zeros, so |Y - ΘW|²/N + λ|W̃|² is its plain residual.
+void StackScaled(const Snapshots& s, const VectorX& inv_scale, double lambda, MatrixX* theta, MatrixX* y) {
+  Stack(s, theta, y);
+  const double root_n = std::sqrt(static_cast<double>(std::max(1L, s.pairs)));
+  *theta = (*theta * inv_scale.asDiagonal()) / root_n;
+  *y /= root_n;
+  if (lambda > 0) {
+    const long r = s.regressors();
+    theta->conservativeResize(theta->rows() + r, Eigen::NoChange);
+    y->conservativeResize(y->rows() + r, Eigen::NoChange);
+    theta->bottomRows(r) = std::sqrt(lambda) * MatrixX::Identity(r, r);
+    y->bottomRows(r).setZero();
+  }
+}
+
+// Sequential thresholded least squares (Brunton et al. 2016), row by row on the (scaled,
+// regularized) normal equations g w̃ = h: drop |w| < threshold (w in model units), refit the rest,
+// until the support stops changing.
+void Stls(const MatrixX& g, const MatrixX& h, const VectorX& inv_scale, const IdentifyConfig& config, FitOutput* out) {
+  const int r = static_cast<int>(g.rows());
+  int iterations_used = 0;
+  for (long j = 0; j < out->W.cols(); ++j) {
+    std::vector<int> support(r);
+    for (int i = 0; i < r; ++i) support[i] = i;
+    VectorX w = out->W.col(j);
+    for (int it = 0; it < config.stls_iterations; ++it) {
+      std::vector<int> keep;
+      for (int i : support)
+        if (std::abs(w[i]) >= config.threshold) keep.push_back(i);
+      if (keep.size() == support.size() && it > 0) break;
+      support = keep;
+      w.setZero();
+      if (support.empty()) break;
+      const long k = static_cast<long>(support.size());
+      MatrixX gs(k, k);
+      VectorX hs(k);
+      for (long a = 0; a < k; ++a) {
+        hs[a] = h(support[a], j);
+        for (long b = 0; b < k; ++b) gs(a, b) = g(support[a], support[b]);
+      }
+      const VectorX ws = gs.ldlt().solve(hs);
+      for (long a = 0; a < k; ++a) w[support[a]] = ws[a] * inv_scale[support[a]];
+      iterations_used = std::max(iterations_used, it + 1);
+    }
+    out->W.col(j) = w;
+  }
+  const long nonzero = (out->W.array() != 0).count();
+  out->message += ", then STLS (" + std::to_string(nonzero) + " of " + std::to_string(out->W.size()) +
+                  " coefficients kept)";
+  out->summary["stls_nonzero"] = nonzero;
+  out->summary["stls_iterations"] = iterations_used;
 }
 
 }  // namespace
@@ -52,64 +98,70 @@ void NormalEquations(const Snapshots& s, MatrixX* gram, MatrixX* cross) {
   *gram = gram->selfadjointView<Eigen::Lower>();
 }
 
-FitOutput FitClosedForm(const Snapshots& s, const MatrixX& gram, const MatrixX& cross, const IdentifyConfig& config) {
+VectorX RegressorScales(const Snapshots& s, const MatrixX& gram) {
+  const int r = s.regressors();
+  const double n = static_cast<double>(std::max(1L, s.pairs));
+  VectorX sum = VectorX::Zero(r);
+  for (const auto& f : s.features)
+    if (f.cols() > 1) sum += f.leftCols(f.cols() - 1).rowwise().sum();
+  VectorX scale(r);
+  for (int j = 0; j < r; ++j) {
+    const double mean_square = gram(j, j) / n, mean = sum[j] / n;
+    const double var = mean_square - mean * mean;
+    // A (numerically) constant column has no spread: its rms stands in, and a zero column stays.
+    scale[j] = var > 1e-12 * mean_square ? std::sqrt(var) : mean_square > 0 ? std::sqrt(mean_square) : 1.0;
+  }
+  return scale;
+}
+
+FitOutput FitClosedForm(const Snapshots& s, const MatrixX& gram, const MatrixX& cross, const IdentifyConfig& config,
+                        double lambda_sum, const VectorX& scale) {
   FitOutput out;
-  if (config.factorization == "qr") {
-    MatrixX theta, y;
-    Stack(s, &theta, &y);
-    if (config.lambda > 0) {
-      // Ridge as extra rows sqrt(λ) I with zero targets.
-      const long r = s.regressors();
-      theta.conservativeResize(theta.rows() + r, Eigen::NoChange);
-      y.conservativeResize(y.rows() + r, Eigen::NoChange);
-      theta.bottomRows(r) = std::sqrt(config.lambda) * MatrixX::Identity(r, r);
-      y.bottomRows(r).setZero();
-    }
-    Eigen::ColPivHouseholderQR<MatrixX> qr(theta);
-    out.W = qr.solve(y);
-    out.rank = static_cast<int>(qr.rank());
-    out.message = "column-pivoting QR of the stacked regressors";
-  } else {
-    out.W = RidgeSolve(gram, cross, config.lambda);
+  const long r = s.regressors();
+  const double n = static_cast<double>(std::max(1L, s.pairs));
+  const double lambda = lambda_sum / n;  // per sample
+  const VectorX inv_scale = scale.size() ? VectorX(scale.cwiseInverse()) : VectorX(VectorX::Ones(r));
+  // Per-sample, scaled normal equations (ΘD⁻¹)ᵀ(ΘD⁻¹)/N + λI and (ΘD⁻¹)ᵀY/N.
+  MatrixX g = inv_scale.asDiagonal() * gram * inv_scale.asDiagonal() / n;
+  g.diagonal().array() += lambda;
+  const MatrixX h = inv_scale.asDiagonal() * cross / n;
+  const VectorX ev = Eigen::SelfAdjointEigenSolver<MatrixX>(g, Eigen::EigenvaluesOnly).eigenvalues();
+  out.condition_regularized = ev[0] > 0 ? ev[ev.size() - 1] / ev[0] : INFINITY;
+  Factorization f = config.factorization;
+  if (f == Factorization::kAuto) f = out.condition_regularized <= kAutoConditionLimit ? Factorization::kLdlt : Factorization::kCod;
+  out.factorization = ToString(f);
+  MatrixX w;
+  if (f == Factorization::kLdlt) {
+    // The LDLT of a semidefinite matrix tolerates an exactly rank-deficient Gram at λ = 0 no
+    // better than any normal-equation method: auto leaves for the COD then.
+    Eigen::LDLT<MatrixX> ldlt(g);
+    KOOPCTL_DEMAND(ldlt.info() == Eigen::Success);
+    w = ldlt.solve(h);
+    out.rank = static_cast<int>(r);
     out.message = "LDLT of the normal equations";
-  }
-  if (config.regularization == RegularizationType::kStls) {
-    // Sequential thresholded least squares (Brunton et al. 2016), row by row on the normal
-    // equations: drop |w| < threshold, refit the rest, until the support stops changing.
-    int iterations_used = 0;
-    for (int j = 0; j < s.p; ++j) {
-      std::vector<int> support(s.regressors());
-      for (int i = 0; i < s.regressors(); ++i) support[i] = i;
-      VectorX w = out.W.col(j);
-      for (int it = 0; it < config.stls_iterations; ++it) {
-        std::vector<int> keep;
-        for (int i : support)
-          if (std::abs(w[i]) >= config.threshold) keep.push_back(i);
-        if (keep.size() == support.size() && it > 0) break;
-        support = keep;
-        w.setZero();
-        if (support.empty()) break;
-        const long k = static_cast<long>(support.size());
-        MatrixX gs(k, k);
-        VectorX hs(k);
-        for (long a = 0; a < k; ++a) {
-          hs[a] = cross(support[a], j);
-          for (long b = 0; b < k; ++b) gs(a, b) = gram(support[a], support[b]);
-        }
-        gs.diagonal().array() += config.lambda;
-        const VectorX ws = gs.ldlt().solve(hs);
-        for (long a = 0; a < k; ++a) w[support[a]] = ws[a];
-        iterations_used = std::max(iterations_used, it + 1);
-      }
-      out.W.col(j) = w;
+  } else {
+    MatrixX theta, y;
+    StackScaled(s, inv_scale, lambda, &theta, &y);
+    const double threshold = std::numeric_limits<double>::epsilon() * static_cast<double>(std::max(theta.rows(), theta.cols()));
+    if (f == Factorization::kQr) {
+      Eigen::ColPivHouseholderQR<MatrixX> qr(theta);
+      w = qr.solve(y);
+      out.rank = static_cast<int>(qr.rank());
+      out.message = "column-pivoting QR of the stacked regressors";
+    } else {
+      Eigen::CompleteOrthogonalDecomposition<MatrixX> cod;
+      cod.setThreshold(threshold);
+      cod.compute(theta);
+      w = cod.solve(y);
+      out.rank = static_cast<int>(cod.rank());
+      out.message = "complete orthogonal decomposition of the stacked regressors, rank " + std::to_string(out.rank) +
+                    " of " + std::to_string(r);
     }
-    const long nonzero = (out.W.array() != 0).count();
-    out.message += ", then STLS (" + std::to_string(nonzero) + " of " + std::to_string(out.W.size()) +
-                   " coefficients kept)";
-    out.summary["stls_nonzero"] = nonzero;
-    out.summary["stls_iterations"] = iterations_used;
+    out.summary["rank_threshold"] = threshold;
   }
-  out.summary["factorization"] = config.factorization;
+  out.W = inv_scale.asDiagonal() * w;
+  if (config.regularization == RegularizationType::kStls) Stls(g, h, inv_scale, config, &out);
+  out.summary["factorization"] = out.factorization;
   return out;
 }
 
@@ -146,7 +198,7 @@ int ChooseRank(const VectorX& sv, long rows, long cols, const IdentifyConfig& co
   return full;
 }
 
-FitOutput FitDmd(const Snapshots& s, const IdentifyConfig& config) {
+FitOutput FitDmd(const Snapshots& s, const IdentifyConfig& config, double lambda_sum) {
   MatrixX theta, y;
   Stack(s, &theta, &y);
   Eigen::BDCSVD<MatrixX> svd(theta, Eigen::ComputeThinU | Eigen::ComputeThinV);
@@ -154,7 +206,7 @@ FitOutput FitDmd(const Snapshots& s, const IdentifyConfig& config) {
   const int r = ChooseRank(sv, theta.rows(), theta.cols(), config);
   // W = V_r diag(s / (s² + λ)) U_r^T Y: the truncated pseudo-inverse (λ = 0) or its Tikhonov filter.
   VectorX filter(r);
-  for (int i = 0; i < r; ++i) filter[i] = sv[i] > 0 ? sv[i] / (sv[i] * sv[i] + config.lambda) : 0.0;
+  for (int i = 0; i < r; ++i) filter[i] = sv[i] > 0 ? sv[i] / (sv[i] * sv[i] + lambda_sum) : 0.0;
   FitOutput out;
   out.W = svd.matrixV().leftCols(r) * filter.asDiagonal() * (svd.matrixU().leftCols(r).transpose() * y);
   out.rank = r;

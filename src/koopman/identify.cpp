@@ -24,7 +24,8 @@ using internal::Snapshots;
 double MemoryFactor(const IdentifyConfig& config) {
   if (config.method == Method::kDmd) return 3.0;  // Θ, stacked copy, U
   if (config.solver == SolverType::kCeres) return 2.5;  // features, dense Jacobian, block overhead
-  return config.factorization == "qr" ? 2.0 : 1.0;
+  // auto may leave LDLT for the COD of the stacked copy; ldlt alone needs only the features.
+  return config.factorization == Factorization::kLdlt ? 1.0 : 2.0;
 }
 
 // Lifts every usable sample (index >= delay) of every episode: column k of features[e] is
@@ -85,6 +86,87 @@ MatrixX FitOutputMap(const ConcatenatedDictionary& lift, const Snapshots& s, con
   return Eigen::CompleteOrthogonalDecomposition<MatrixX>(zz).solve(zx).transpose();
 }
 
+// Residual of every pair computed directly (the normal-equation shortcut |Y|² - 2 tr(W^T H) + ...
+// loses everything to cancellation when the fit is exact), in column chunks to bound the
+// temporary: the lifted sum of squares and, through C, the per-state one.
+void Residuals(const Snapshots& s, const MatrixX& W, const MatrixX& C, double* sse, VectorX* sse_state) {
+  *sse = 0;
+  *sse_state = VectorX::Zero(C.rows());
+  const MatrixX Wt = W.transpose();
+  for (const auto& f : s.features) {
+    constexpr long kChunk = 4096;
+    for (long k0 = 0; k0 + 1 < f.cols(); k0 += kChunk) {
+      const long t = std::min(kChunk, f.cols() - 1 - k0);
+      const MatrixX r = f.block(0, k0 + 1, s.p, t) - Wt * f.middleCols(k0, t);
+      *sse += r.squaredNorm();
+      *sse_state += (C * r).rowwise().squaredNorm();
+    }
+  }
+}
+
+// The fitted spec (k-means centers, scalings) in the config's order, so the model lifts exactly
+// as the data was lifted here.
+nlohmann::json FittedSpec(const nlohmann::json& dictionary, const ConcatenatedDictionary& lift,
+                          const ConcatenatedDictionary& input_lift) {
+  nlohmann::json items = nlohmann::json::array();
+  size_t si = 0, ii = 0;
+  for (const auto& spec : dictionary) {
+    const bool is_input = spec.value("type", "") == "input_product";
+    items.push_back(is_input ? input_lift.items()[ii++]->ToJson() : lift.items()[si++]->ToJson());
+  }
+  return {{"type", "concatenation"}, {"items", items}};
+}
+
+struct Lifts {
+  std::vector<std::string> state_names, input_names;
+  std::vector<MatrixX> states, inputs;
+  nlohmann::json dictionary;
+  std::shared_ptr<const ConcatenatedDictionary> lift, input_lift;
+  int regressors = 0;
+  long pairs = 0;
+};
+
+// Selects the columns, builds the dictionaries (fitting data-driven ones) and refuses data too
+// small or too large for them, before anything big is allocated.
+Lifts Prepare(const Trajectories& data, const IdentifyConfig& config) {
+  const std::string& src = config.source;
+  Lifts l;
+  l.state_names = config.state ? *config.state : data.state_names;
+  l.input_names = config.input ? *config.input : data.input_names;
+  KOOPCTL_THROW_UNLESS(!l.state_names.empty(), src << ": state: expected at least one state column, got []");
+  KOOPCTL_THROW_UNLESS(config.method != Method::kEdmd || l.input_names.empty(),
+                       src << ": input: method edmd has no input (use edmdc), got " << l.input_names.size() << " names");
+  l.states = internal::SelectColumns(data, l.state_names, true, src + ": state");
+  l.inputs = internal::SelectColumns(data, l.input_names, false, src + ": input");
+  l.dictionary = config.dictionary;
+  if (config.method == Method::kDmd) {
+    KOOPCTL_THROW_UNLESS(l.dictionary.size() == 1 && l.dictionary[0].value("type", "") == "identity",
+                         src << ": dictionary: method dmd lifts with the identity only, got " << l.dictionary.dump());
+  }
+  DictionaryContext context;
+  context.state_names = l.state_names;
+  context.input_names = l.input_names;
+  context.data = &l.states;
+  context.seed = config.seed;
+  context.where = src + ": dictionary";
+  BuildModelDictionaries(l.dictionary, context, &l.lift, &l.input_lift);
+  KOOPCTL_THROW_UNLESS(config.method == Method::kEdmdc || l.input_lift->size() == 0,
+                       src << ": dictionary: input_product needs method edmdc, got " << ToString(config.method));
+  l.regressors = l.lift->size() + static_cast<int>(l.input_names.size()) + l.input_lift->size();
+  const double gib = 8.0 * static_cast<double>(data.samples()) * l.regressors * MemoryFactor(config) / (1ULL << 30);
+  KOOPCTL_THROW_UNLESS(gib <= config.max_memory_gib,
+                       src << ": dictionary: " << l.regressors << " regressors x " << data.samples()
+                           << " samples would need about " << gib << " GiB, above max_memory_gib = "
+                           << config.max_memory_gib);
+  for (const auto& e : l.states) l.pairs += std::max(0L, e.rows() - l.lift->delay() - 1);
+  KOOPCTL_THROW_UNLESS(l.pairs >= l.regressors,
+                       src << ": dictionary: " << l.pairs << " snapshot pairs in " << data.source << " for "
+                           << l.regressors << " regressors (" << l.lift->size() << " lifted + "
+                           << l.regressors - l.lift->size()
+                           << " input features): need at least as many pairs as regressors");
+  return l;
+}
+
 }  // namespace
 
 std::string IdentifyResult::BriefReport() const {
@@ -95,127 +177,109 @@ std::string IdentifyResult::BriefReport() const {
   return out.str();
 }
 
+std::string IdentifyResult::Summary() const {
+  std::ostringstream out;
+  out.precision(3);
+  out << model.method() << ": " << snapshots << " snapshot pairs, " << regressors << " regressors, rank " << rank
+      << " (effective " << effective_rank << "), cond(Θ) " << condition_number;
+  if (condition_regularized > 0) out << ", cond(ΘᵀΘ/N + λI) " << condition_regularized;
+  out << ", λ " << lambda << " per sample\n  solve: " << message << ", "
+      << (status == IdentifyStatus::kConverged ? "converged" : "NOT converged") << "\n  residual rms per state:";
+  for (int i = 0; i < model.state_dim(); ++i) out << " " << model.state_names()[i] << " " << residual_rms_per_state[i];
+  out << "\n  time:";
+  // In the order the phases run (the JSON object sorts its keys).
+  for (const char* phase : {"read", "dictionary", "lift", "normal_equations", "solve", "diagnostics", "model"}) {
+    const std::string key = std::string(phase) + "_s";
+    if (timing.contains(key)) out << " " << phase << " " << timing[key].get<double>() << " s,";
+  }
+  out << " total " << seconds << " s\n";
+  return out.str();
+}
+
 IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) {
   const auto start = std::chrono::steady_clock::now();
-  auto seconds_since = [](std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  auto phase = start;
+  auto lap = [&phase] {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - phase).count();
+    phase = now;
+    return s;
   };
   nlohmann::json timing;
   config.Validate();
   data.Validate();
-  const std::string& src = config.source;
-  const std::vector<std::string> state_names = config.state ? *config.state : data.state_names;
-  const std::vector<std::string> input_names = config.input ? *config.input : data.input_names;
-  KOOPCTL_THROW_UNLESS(!state_names.empty(), src << ": state: expected at least one state column, got []");
-  KOOPCTL_THROW_UNLESS(config.method != Method::kEdmd || input_names.empty(),
-                       src << ": input: method edmd has no input (use edmdc), got " << input_names.size() << " names");
-  const auto states = internal::SelectColumns(data, state_names, true, src + ": state");
-  const auto inputs = internal::SelectColumns(data, input_names, false, src + ": input");
-
-  nlohmann::json dictionary = config.dictionary;
-  if (config.method == Method::kDmd) {
-    KOOPCTL_THROW_UNLESS(dictionary.size() == 1 && dictionary[0].value("type", "") == "identity",
-                         src << ": dictionary: method dmd lifts with the identity only, got " << dictionary.dump());
-  }
-  DictionaryContext context;
-  context.state_names = state_names;
-  context.input_names = input_names;
-  context.data = &states;
-  context.seed = config.seed;
-  context.where = src + ": dictionary";
-  std::shared_ptr<const ConcatenatedDictionary> lift, input_lift;
-  BuildModelDictionaries(dictionary, context, &lift, &input_lift);
-  KOOPCTL_THROW_UNLESS(config.method == Method::kEdmdc || input_lift->size() == 0,
-                       src << ": dictionary: input_product needs method edmdc, got " << ToString(config.method));
-
-  // Refuse before allocating: the lifted data is samples x regressors doubles.
-  const int regressors = lift->size() + static_cast<int>(input_names.size()) + input_lift->size();
-  const double gib = 8.0 * static_cast<double>(data.samples()) * regressors * MemoryFactor(config) / (1ULL << 30);
-  KOOPCTL_THROW_UNLESS(gib <= config.max_memory_gib,
-                       src << ": dictionary: " << regressors << " regressors x " << data.samples()
-                           << " samples would need about " << gib << " GiB, above max_memory_gib = "
-                           << config.max_memory_gib);
-  long pairs_expected = 0;
-  for (const auto& e : states) pairs_expected += std::max(0L, e.rows() - lift->delay() - 1);
-  KOOPCTL_THROW_UNLESS(pairs_expected >= regressors,
-                       src << ": dictionary: " << pairs_expected << " snapshot pairs in " << data.source << " for "
-                           << regressors << " regressors (" << lift->size() << " lifted + " << regressors - lift->size()
-                           << " input features): need at least as many pairs as regressors");
-
-  auto phase = std::chrono::steady_clock::now();
-  Snapshots s = Lift(*lift, *input_lift, states, inputs);
-  timing["lift_s"] = seconds_since(phase);
-  phase = std::chrono::steady_clock::now();
-  KOOPCTL_DEMAND(s.pairs == pairs_expected);
+  const Lifts l = Prepare(data, config);
+  timing["dictionary_s"] = lap();
+  Snapshots s = Lift(*l.lift, *l.input_lift, l.states, l.inputs);
+  timing["lift_s"] = lap();
+  KOOPCTL_DEMAND(s.pairs == l.pairs);
   MatrixX gram, cross;
   internal::NormalEquations(s, &gram, &cross);
-  timing["normal_equations_s"] = seconds_since(phase);
-  phase = std::chrono::steady_clock::now();
-  internal::FitOutput fit = config.method == Method::kDmd        ? internal::FitDmd(s, config)
-                            : config.solver == SolverType::kCeres ? internal::FitCeres(s, config)
-                                                                  : internal::FitClosedForm(s, gram, cross, config);
+  timing["normal_equations_s"] = lap();
+  const double lambda_sum = config.AbsoluteLambda(s.pairs);
+  const VectorX scale = config.scale == Scaling::kStandardize ? internal::RegressorScales(s, gram) : VectorX();
+  internal::FitOutput fit = config.method == Method::kDmd        ? internal::FitDmd(s, config, lambda_sum)
+                            : config.solver == SolverType::kCeres ? internal::FitCeres(s, config, lambda_sum)
+                                                                  : internal::FitClosedForm(s, gram, cross, config,
+                                                                                            lambda_sum, scale);
+  timing["solve_s"] = lap();
   std::string c_how;
-  timing["solve_s"] = seconds_since(phase);
-  phase = std::chrono::steady_clock::now();
-  MatrixX C = FitOutputMap(*lift, s, states, &c_how);
-
-  // The residual computed directly (the normal-equation shortcut |Y|² - 2 tr(W^T H) + ... loses
-  // everything to cancellation when the fit is exact), in column chunks to bound the temporary.
+  MatrixX C = FitOutputMap(*l.lift, s, l.states, &c_how);
   double sse = 0;
-  const MatrixX Wt = fit.W.transpose();
-  for (const auto& f : s.features) {
-    constexpr long kChunk = 4096;
-    for (long k0 = 0; k0 + 1 < f.cols(); k0 += kChunk) {
-      const long t = std::min(kChunk, f.cols() - 1 - k0);
-      sse += (f.block(0, k0 + 1, s.p, t) - Wt * f.middleCols(k0, t)).squaredNorm();
-    }
-  }
+  VectorX sse_state;
+  Residuals(s, fit.W, C, &sse, &sse_state);
   Eigen::SelfAdjointEigenSolver<MatrixX> eig(gram, Eigen::EigenvaluesOnly);
   const VectorX ev = eig.eigenvalues().cwiseMax(0.0);
   const double cond = ev[0] > 0 ? std::sqrt(ev[ev.size() - 1] / ev[0]) : INFINITY;
-  const int numerical_rank = static_cast<int>((ev.array() > ev[ev.size() - 1] * 1e-14 * regressors).count());
+  const int numerical_rank = static_cast<int>((ev.array() > ev[ev.size() - 1] * 1e-14 * l.regressors).count());
+  timing["diagnostics_s"] = lap();
 
+  const double pairs = static_cast<double>(std::max(1L, s.pairs));
+  const VectorX residual_state = (sse_state / pairs).cwiseSqrt();
+  nlohmann::json fit_json = {
+      {"snapshots", s.pairs},
+      {"regressors", l.regressors},
+      {"residual_rms", std::sqrt(sse / pairs)},
+      {"residual_rms_per_state", internal::VectorToJson(residual_state)},
+      // JSON has no infinity: a rank-deficient Θ says so instead.
+      {std::isfinite(cond) ? "condition_number" : "rank_deficient",
+       std::isfinite(cond) ? nlohmann::json(cond) : nlohmann::json(true)},
+      {"rank", config.method == Method::kDmd ? fit.rank : numerical_rank},
+      {"effective_rank", fit.rank},
+      {"lambda", lambda_sum / pairs},
+      {"lambda_absolute", lambda_sum},
+      {"loss", config.ToJson()["loss"]},
+      {"regularization", config.ToJson()["regularization"]},
+      {"solver", config.method == Method::kDmd ? "svd" : config.ToJson()["solver"]},
+      {"output_map", c_how},
+      {"message", fit.message},
+      {"solver_summary", fit.summary},
+      {"seed", config.seed},
+      {"source", data.source},
+      {"time", data.time},
+  };
+  if (!fit.factorization.empty()) fit_json["factorization"] = fit.factorization;
+  if (std::isfinite(fit.condition_regularized) && fit.condition_regularized > 0)
+    fit_json["condition_number_regularized"] = fit.condition_regularized;
+  if (scale.size())
+    fit_json["scale"] = {{"type", "standardize"}, {"factors", internal::VectorToJson(scale)},
+                         {"note", "A and B are in original units: the factors are already folded back"}};
   MatrixX A = fit.W.topRows(s.p).transpose(), B = fit.W.bottomRows(s.q).transpose();
-  // The fitted spec (k-means centers, scalings) in the config's order, so the model lifts exactly
-  // as the data was lifted here.
-  nlohmann::json items = nlohmann::json::array();
-  {
-    size_t si = 0, ii = 0;
-    for (const auto& spec : dictionary) {
-      const bool is_input = spec.value("type", "") == "input_product";
-      items.push_back(is_input ? input_lift->items()[ii++]->ToJson() : lift->items()[si++]->ToJson());
-    }
-  }
-  timing["output_map_and_diagnostics_s"] = seconds_since(phase);
-  phase = std::chrono::steady_clock::now();
-  IdentifyResult out(KoopmanModel(ToString(config.method), data.dt, state_names, input_names,
-                                  nlohmann::json{{"type", "concatenation"}, {"items", items}}, std::move(A),
-                                  std::move(B), std::move(C),
-                                  nlohmann::json{{"snapshots", s.pairs},
-                                                 {"regressors", regressors},
-                                                 {"residual_rms", std::sqrt(sse / std::max(1L, s.pairs))},
-                                                 // JSON has no infinity: a rank-deficient Θ says so instead.
-                                                 {std::isfinite(cond) ? "condition_number" : "rank_deficient",
-                                                  std::isfinite(cond) ? nlohmann::json(cond) : nlohmann::json(true)},
-                                                 {"rank", config.method == Method::kDmd ? fit.rank : numerical_rank},
-                                                 {"lambda", config.lambda},
-                                                 {"loss", config.ToJson()["loss"]},
-                                                 {"regularization", config.ToJson()["regularization"]},
-                                                 {"solver", config.method == Method::kDmd ? "svd" : config.ToJson()["solver"]},
-                                                 {"output_map", c_how},
-                                                 {"message", fit.message},
-                                                 {"solver_summary", fit.summary},
-                                                 {"seed", config.seed},
-                                                 {"source", data.source}},
-                                  src));
+  IdentifyResult out(KoopmanModel(ToString(config.method), data.dt, l.state_names, l.input_names,
+                                  FittedSpec(l.dictionary, *l.lift, *l.input_lift), std::move(A), std::move(B),
+                                  std::move(C), std::move(fit_json), config.source));
+  timing["model_s"] = lap();  // spectrum and generator (matrix logarithm)
   out.status = fit.converged ? IdentifyStatus::kConverged : IdentifyStatus::kNoConvergence;
   out.message = fit.message;
   out.snapshots = s.pairs;
-  out.regressors = regressors;
-  out.residual_rms = out.model.fit()["residual_rms"].get<double>();
+  out.regressors = l.regressors;
+  out.residual_rms = std::sqrt(sse / pairs);
+  out.residual_rms_per_state = residual_state;
   out.condition_number = cond;
+  out.condition_regularized = fit.condition_regularized;
   out.rank = out.model.fit()["rank"].get<int>();
-  timing["model_s"] = seconds_since(phase);  // spectrum and generator (matrix logarithm)
+  out.effective_rank = fit.rank;
+  out.lambda = lambda_sum / pairs;
   out.timing = timing;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -1,5 +1,7 @@
 #include "koopctl/koopman/validate.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 
 #include "data_select.hpp"
@@ -9,44 +11,125 @@
 namespace koopctl::koopman {
 
 nlohmann::json ValidationResult::ToJson() const {
-  return {{"horizon", horizon}, {"names", names}, {"rmse", internal::VectorToJson(rmse)},
-          {"nrmse", internal::VectorToJson(nrmse)}, {"windows", windows}};
+  nlohmann::json j = {{"horizon", horizon}, {"names", names}, {"rmse", internal::VectorToJson(rmse)},
+                      {"nrmse", internal::VectorToJson(nrmse)}, {"windows", windows}};
+  j["horizons"] = nlohmann::json::array();
+  j["per_horizon"] = nlohmann::json::array();
+  for (const auto& h : per_horizon) {
+    j["horizons"].push_back(h.horizon);
+    j["per_horizon"].push_back({{"horizon", h.horizon}, {"rmse", internal::VectorToJson(h.rmse)},
+                                {"nrmse", internal::VectorToJson(h.nrmse)}, {"windows", h.windows}});
+  }
+  return j;
 }
 
 ValidationResult Validate(const KoopmanModel& model, const Trajectories& data, int horizon) {
+  return Validate(model, data, std::vector<int>{horizon});
+}
+
+ValidationResult Validate(const KoopmanModel& model, const Trajectories& data, const std::vector<int>& horizons,
+                          const PredictionSink& sink) {
   data.Validate();
   const std::string& src = data.source.empty() ? std::string("data") : data.source;
-  KOOPCTL_THROW_UNLESS(horizon >= 1, src << ": horizon: expected an integer >= 1, got " << horizon);
+  KOOPCTL_THROW_UNLESS(!horizons.empty(), src << ": horizon: expected at least one horizon");
+  for (int h : horizons) KOOPCTL_THROW_UNLESS(h >= 1, src << ": horizon: expected an integer >= 1, got " << h);
   const auto states = internal::SelectColumns(data, model.state_names(), true, src + ": state");
   const auto inputs = internal::SelectColumns(data, model.input_names(), false, src + ": input");
   const int n = model.state_dim(), d = model.delay();
-  VectorX sse = VectorX::Zero(n), sum = VectorX::Zero(n), sum2 = VectorX::Zero(n);
-  long windows = 0, samples = 0;
+  const int shortest = *std::min_element(horizons.begin(), horizons.end());
+  const int longest = *std::max_element(horizons.begin(), horizons.end());
+  // slot[j]: the horizons (indices into `horizons`) compared after j steps.
+  std::vector<std::vector<size_t>> slot(longest + 1);
+  for (size_t i = 0; i < horizons.size(); ++i) slot[horizons[i]].push_back(i);
+  std::vector<VectorX> sse(horizons.size(), VectorX::Zero(n));
+  std::vector<long> windows(horizons.size(), 0);
+  VectorX sum = VectorX::Zero(n), sum2 = VectorX::Zero(n);
+  long samples = 0;
   VectorX x_aug(model.augmented_dim());
   for (size_t e = 0; e < states.size(); ++e) {
     const MatrixX& X = states[e];
     for (long t = 0; t < X.rows(); ++t) sum += X.row(t).transpose(), sum2 += X.row(t).transpose().cwiseAbs2();
     samples += X.rows();
-    for (long k = d; k + horizon < X.rows(); ++k) {
+    for (long k = d; k + shortest < X.rows(); ++k) {
       for (int lag = 0; lag <= d; ++lag) x_aug.segment(lag * n, n) = X.row(k - lag).transpose();
       VectorX z = model.Lift(x_aug);
-      for (int j = 0; j < horizon; ++j) z = model.StepLifted(z, inputs[e].row(k + j).transpose());
-      sse += (model.C() * z - X.row(k + horizon).transpose()).cwiseAbs2();
-      ++windows;
+      const long steps = std::min<long>(longest, X.rows() - 1 - k);
+      for (long j = 0; j < steps; ++j) {
+        z = model.StepLifted(z, inputs[e].row(k + j).transpose());
+        if (slot[j + 1].empty()) continue;
+        const VectorX predicted = model.C() * z;
+        const VectorX truth = X.row(k + j + 1).transpose();
+        for (size_t i : slot[j + 1]) {
+          sse[i] += (predicted - truth).cwiseAbs2();
+          ++windows[i];
+          if (sink) sink(e, k, horizons[i], predicted, truth);
+        }
+      }
     }
   }
-  KOOPCTL_THROW_UNLESS(windows > 0, src << ": horizon: " << horizon << " steps (plus delay " << d
-                                        << ") is longer than every episode");
+  KOOPCTL_THROW_UNLESS(windows[std::min_element(horizons.begin(), horizons.end()) - horizons.begin()] > 0,
+                       src << ": horizon: " << shortest << " steps (plus delay " << d
+                           << ") is longer than every episode");
   ValidationResult result;
-  result.horizon = horizon;
   result.names = model.state_names();
-  result.windows = windows;
-  result.rmse = (sse / static_cast<double>(windows)).cwiseSqrt();
   const VectorX mean = sum / static_cast<double>(samples);
   const VectorX var = (sum2 / static_cast<double>(samples) - mean.cwiseAbs2()).cwiseMax(0.0);
-  result.nrmse.resize(n);
-  for (int i = 0; i < n; ++i) result.nrmse[i] = var[i] > 0 ? result.rmse[i] / std::sqrt(var[i]) : result.rmse[i];
+  for (size_t i = 0; i < horizons.size(); ++i) {
+    HorizonError h;
+    h.horizon = horizons[i];
+    h.windows = windows[i];
+    KOOPCTL_THROW_UNLESS(h.windows > 0, src << ": horizon: " << h.horizon << " steps (plus delay " << d
+                                            << ") is longer than every episode");
+    h.rmse = (sse[i] / static_cast<double>(h.windows)).cwiseSqrt();
+    h.nrmse.resize(n);
+    for (int s = 0; s < n; ++s) h.nrmse[s] = var[s] > 0 ? h.rmse[s] / std::sqrt(var[s]) : h.rmse[s];
+    result.per_horizon.push_back(std::move(h));
+  }
+  result.horizon = result.per_horizon[0].horizon;
+  result.rmse = result.per_horizon[0].rmse;
+  result.nrmse = result.per_horizon[0].nrmse;
+  result.windows = result.per_horizon[0].windows;
   return result;
+}
+
+std::vector<int> ParseHorizons(const std::string& text, const std::string& key) {
+  auto number = [&](std::string_view item) {
+    int v = 0;
+    const auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+    KOOPCTL_THROW_UNLESS(ec == std::errc() && ptr == item.data() + item.size() && v >= 1 && v <= 100000000,
+                         key << ": expected horizons as N, N1,N2,... or A:B (integers >= 1), got '" << text << "'");
+    return v;
+  };
+  std::vector<int> out;
+  const std::string_view all(text);
+  if (all.find(':') != std::string_view::npos) {
+    std::vector<int> parts;
+    size_t start = 0;
+    while (true) {
+      const size_t colon = all.find(':', start);
+      parts.push_back(number(all.substr(start, colon == std::string_view::npos ? colon : colon - start)));
+      if (colon == std::string_view::npos) break;
+      start = colon + 1;
+    }
+    KOOPCTL_THROW_UNLESS((parts.size() == 2 || parts.size() == 3) && parts[0] <= parts[1],
+                         key << ": expected A:B or A:B:STEP with A <= B, got '" << text << "'");
+    const int step = parts.size() == 3 ? parts[2] : 1;
+    KOOPCTL_THROW_UNLESS((parts[1] - parts[0]) / step < 100000, key << ": at most 100000 horizons, got '" << text << "'");
+    for (int h = parts[0]; h <= parts[1]; h += step) out.push_back(h);
+    return out;
+  }
+  size_t start = 0;
+  while (true) {
+    const size_t comma = all.find(',', start);
+    out.push_back(number(all.substr(start, comma == std::string_view::npos ? comma : comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  std::vector<int> sorted = out;
+  std::sort(sorted.begin(), sorted.end());
+  KOOPCTL_THROW_UNLESS(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end(),
+                       key << ": a horizon appears twice in '" << text << "'");
+  return out;
 }
 
 }  // namespace koopctl::koopman

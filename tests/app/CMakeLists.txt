@@ -1,5 +1,6 @@
 koopctl_add_test(app
   ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/koopman_cli_test.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/identify_workflow_test.cpp)
 add_dependencies(app_test koopctl_cli)

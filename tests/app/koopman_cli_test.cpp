@@ -31,7 +31,7 @@ TEST(CliKoopmanTest, RecommendedConfigBeatsPlainDmdOnHeldOutEpisodes) {
   // Same problem and seed, same bytes.
   ASSERT_EQ(RunCli(collect + " --out " + (dir / "again.csv").string()).status, 0);
   EXPECT_EQ(ReadText(dir / "train.csv"), ReadText(dir / "again.csv"));
-  EXPECT_NE(ReadText(dir / "train.csv").find("seed 1"), std::string::npos);
+  EXPECT_EQ(Json::parse(ReadText(dir / "train.csv.json"))["seed"], 1);  // provenance in the sidecar
   const CsvTable train = ReadCsv(dir / "train.csv");
   EXPECT_EQ(train.rows(), 30 * 800);
   EXPECT_TRUE(train.HasColumn("episode"));

@@ -10,7 +10,8 @@
 // Each episode is simulated on the problem's plant with the excitation torque held over each
 // sample (zero-order hold, so the recorded τ_k is exactly what acted on [t_k, t_k+1)); episode k
 // draws from the stream SubSeed(seed, k). The CSV follows the trajectory contract with an
-// `episode` column, t restarting at 0 in each episode, and the seed in a comment line.
+// `episode` column and t restarting at 0 in each episode, header on the first line; the seed and
+// the rest of the provenance go in the sidecar FILE.csv.json.
 
 #include <filesystem>
 #include <string>
@@ -39,7 +40,13 @@ struct CollectArgs {
   std::filesystem::path out;  ///< the CSV to write
 };
 
-/// `koopctl collect`: writes the CSV atomically; returns the summary.
+/// The sidecar of a collected CSV: the summary (episodes, samples, sample_time, seed), the koopctl
+/// version, the command and the problem file.
+Json Provenance(const CollectedData& collected, const std::string& command, const std::string& problem);
+/// FILE.csv -> FILE.csv.json.
+std::filesystem::path SidecarPath(const std::filesystem::path& csv);
+
+/// `koopctl collect`: writes the CSV and its sidecar atomically (both or neither); returns the summary.
 Json Collect(const CollectArgs& args);
 
 }  // namespace koopctl::app

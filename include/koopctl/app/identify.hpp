@@ -2,6 +2,7 @@
 // `koopctl identify` and `koopctl validate`, and the `identify` half of an inline KFOSMC recipe.
 
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,9 @@ namespace koopctl::app {
 std::vector<std::string> StateColumns(const koopman::IdentifyConfig& config);
 std::vector<std::string> InputColumns(const koopman::IdentifyConfig& config);
 
+/// The time checks a model was identified with (its fit.time), for reading validation data alike.
+koopman::TimeOptions ModelTimeOptions(const koopman::KoopmanModel& model);
+
 /// The model JSON (contract) with the fit's diagnostics under "fit".
 Json ModelReport(const koopman::IdentifyResult& result);
 
@@ -24,17 +28,29 @@ struct IdentifyArgs {
   std::vector<std::filesystem::path> data;
   std::filesystem::path config;
   std::filesystem::path out;
+  std::ostream* log = nullptr;  ///< where the summary goes (the CLI: stderr unless --quiet)
+  std::filesystem::path lifted; ///< if set: the lifted regressors as CSV (LiftedCsv) + FILE.json names
 };
-/// Fits and writes the model atomically. Returns the model JSON.
+
+/// The lifted regressors of every usable sample, as the model lifts them: header
+/// `episode,z0..z{p-1},phi0..phi{q-1}` (the names are in the sidecar: lifted names may repeat),
+/// one row per sample k >= delay, so consecutive rows of an episode are a snapshot pair. For
+/// checking the solve with another tool (numpy.linalg.lstsq, sklearn).
+std::string LiftedCsv(const koopman::KoopmanModel& model, const koopman::Trajectories& data);
+/// Fits and writes the model atomically, then writes IdentifyResult::Summary() to `log`.
+/// Returns the model JSON.
 Json Identify(const IdentifyArgs& args);
 
 struct ValidateArgs {
   std::filesystem::path model;
   std::vector<std::filesystem::path> data;
-  int horizon = 1;
+  std::vector<int> horizons{1};     ///< koopman::ParseHorizons("1,10,50" | "1:50")
+  std::filesystem::path predictions;  ///< if set: CSV episode,start,horizon,t,<x>_pred...,<x>_true...
   std::filesystem::path out;
 };
-/// N-step prediction errors (rmse, nrmse per state) written atomically. Returns the report.
+/// N-step prediction errors (rmse, nrmse per state, for every horizon in one pass) written
+/// atomically, with the predictions CSV if asked (t = (start + horizon) dt from the episode's
+/// first sample; the report's "predictions" names it relative to the report). Returns the report.
 Json Validate(const ValidateArgs& args);
 
 }  // namespace koopctl::app

@@ -1,5 +1,6 @@
 #pragma once
-// Trajectory CSV (contract): header `t,q1,q2,dq1,dq2,tau1,tau2,q1_ref,q2_ref` followed by the
+// Trajectory CSV (contract): header on the first line (pandas.read_csv and numpy.genfromtxt(names=True)
+// read it with defaults), `t,q1,q2,dq1,dq2,tau1,tau2,q1_ref,q2_ref` followed by the
 // controller's signals (e.g. `s1,s2`), one row every `stride` control samples, numbers as
 // shortest round-trip decimals so that the same run gives the same bytes.
 
@@ -7,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "koopctl/koopman/config.hpp"
 #include "koopctl/koopman/trajectories.hpp"
 #include "koopctl/sim/simulation.hpp"
 
@@ -28,11 +30,16 @@ class TrajectoryRecorder {
 };
 
 /// Reads trajectory CSVs for identification: the named state and input columns (any order in the
-/// file), split into episodes by the optional integer `episode` column (each file starts new
-/// episodes). Within an episode time must increase with one uniform step, the same in every file
-/// (relative tolerance 1e-6). Errors name the file, line and column.
+/// file), split into episodes by the optional integer `episode` column (anywhere in the header;
+/// each file starts new episodes). Within an episode time must increase. The sample time dt is
+/// the mean step over every episode of every file; each step must be within time.tolerance · dt
+/// of it, unless time.resample is linear: then each episode is put on the grid t_0 + k dt
+/// (states interpolated linearly between the samples around each grid time; inputs, held from
+/// each sample to the next as a zero-order hold, averaged over each grid step). Errors name the file, line and column;
+/// a step outside the tolerance names its row, the step and the mean step.
 koopman::Trajectories ReadTrajectories(const std::vector<std::filesystem::path>& files,
                                        const std::vector<std::string>& state_names,
-                                       const std::vector<std::string>& input_names);
+                                       const std::vector<std::string>& input_names,
+                                       const koopman::TimeOptions& time = {});
 
 }  // namespace koopctl::io

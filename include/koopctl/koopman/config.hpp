@@ -10,14 +10,38 @@
 //                  edmd: dictionary lift, no input; edmdc: dictionary lift with inputs (A and B).
 //   dictionary     [specs]        lifts concatenated in order (see dictionary.hpp, dictionaries/)
 //   regularization {"type": "ridge", "lambda": λ} or {"type": "stls", "lambda": λ, "threshold": t}
-//                  λ is absolute, not scaled by the number of snapshots: the fit minimizes
-//                  Σ_k |z_{k+1} - A z_k - B φ_k|² + λ |[A B]|²_F. stls (sequential thresholded least
-//                  squares, SINDy-style sparsity) zeroes coefficients with |w| < t and refits the rest
-//                  (closed form only, up to `iterations`, default 10).
+//                  λ is per sample: with N snapshot pairs the fit minimizes
+//                  (1/N) Σ_k |z_{k+1} - A z_k - B φ_k|² + λ |[A B]|²_F, i.e. it solves
+//                  (ΘᵀΘ/N + λI) W = ΘᵀY/N, so the same λ means the same at any data size (the same
+//                  data repeated 4 times gives the same model). {"lambda_absolute": μ} instead
+//                  minimizes Σ_k |...|² + μ |[A B]|²_F (μ = λN; the meaning before 2026-12).
+//                  stls (sequential thresholded least squares, SINDy-style sparsity) zeroes
+//                  coefficients with |w| < t and refits the rest (closed form only, up to
+//                  `iterations`, default 10).
+//   scale          "none" (default) | "standardize": regressor j (a lifted feature or input
+//                  feature) is divided by its standard deviation over the pairs (its rms if
+//                  constant) before the solve, so λ weighs every feature alike; the factors are
+//                  stored in the model's fit and folded back into A and B, which are in the
+//                  original units (prediction undoes the scaling). No centering: the model
+//                  z+ = A z + B φ has no intercept to absorb it. Closed form only.
 //   solver         "closed_form" | "ceres"
-//   closed_form    {"factorization": "ldlt" | "qr"}  ldlt: normal equations (default, memory
-//                  O(regressors²)); qr: column-pivoting QR of the stacked regressors (more accurate
-//                  for ill-conditioned lifts, needs a copy of the data).
+//   closed_form    {"factorization": "auto" | "ldlt" | "qr" | "cod"}
+//                  ldlt: normal equations (memory O(regressors²)); qr: column-pivoting QR of the
+//                  stacked regressors; cod: complete orthogonal decomposition of the stacked
+//                  [Θ/√N; √λ I] (rank-revealing: minimum-norm least squares, the same answer as
+//                  numpy.linalg.lstsq), with the rank threshold |r_ii| <= ε max(rows, cols) |r_11|
+//                  (LAPACK's and numpy's default rcond); auto (default): ldlt when the condition
+//                  number of ΘᵀΘ/N + λI is at most 1e6 (LDLT's error is about ε times that:
+//                  1e-10), else cod. The model records the factorization and the effective rank.
+//   time           {"tolerance": r, "resample": "none" | "linear"}  r (default 2e-3): a step may
+//                  differ from the mean step by r times it, so that a log printed with few digits
+//                  is not taken for a jittered one (a 128 Hz log up to 1 s printed with 5
+//                  significant digits has steps off by up to 1.3e-3); the mean step is the model's
+//                  dt. resample "linear"
+//                  puts jittered logs on a uniform grid of the mean step (states interpolated
+//                  linearly, inputs held between samples and averaged over each grid step); without
+//                  it a step outside the
+//                  tolerance is refused.
 //   loss           {"type": "squared" | "huber" | "cauchy", "scale": s}   Ceres only
 //   rank           dmd only: an integer r, an energy fraction in (0, 1), or "optimal"
 //                  (Gavish–Donoho hard threshold for unknown noise, ω(β) · median singular value)
@@ -40,8 +64,20 @@ enum class SolverType { kClosedForm, kCeres };
 enum class RegularizationType { kRidge, kStls };
 enum class LossType { kSquared, kHuber, kCauchy };
 enum class RankType { kFull, kInteger, kEnergy, kOptimal };
+enum class Factorization { kAuto, kLdlt, kQr, kCod };
+enum class Scaling { kNone, kStandardize };
+enum class Resample { kNone, kLinear };
 
 std::string ToString(Method method);
+std::string ToString(Factorization factorization);
+std::string ToString(Resample resample);
+
+/// How timestamps are checked and, by choice, resampled (the config's `time` block).
+struct TimeOptions {
+  double tolerance = 2e-3;  ///< relative deviation of a step from the mean step
+  Resample resample = Resample::kNone;
+  nlohmann::json ToJson() const;
+};
 
 struct CeresOptions {
   int max_iterations = 100;
@@ -58,11 +94,14 @@ struct IdentifyConfig {
   Method method = Method::kEdmdc;
   nlohmann::json dictionary = nlohmann::json::array({{{"type", "identity"}}});
   RegularizationType regularization = RegularizationType::kRidge;
-  double lambda = 0;
+  double lambda = 0;                    ///< per sample (see the header)
+  std::optional<double> lambda_absolute;  ///< on the summed problem; replaces lambda when set
   double threshold = 0;      ///< stls only
   int stls_iterations = 10;  ///< stls only
   SolverType solver = SolverType::kClosedForm;
-  std::string factorization = "ldlt";
+  Factorization factorization = Factorization::kAuto;
+  Scaling scale = Scaling::kNone;
+  TimeOptions time;
   LossType loss = LossType::kSquared;
   double loss_scale = 1;
   RankType rank_type = RankType::kFull;
@@ -73,6 +112,8 @@ struct IdentifyConfig {
   double max_memory_gib = 8;
   std::string source = "config";  ///< for messages
 
+  /// λ on the summed problem Σ_k |...|² + λ_abs |W|² for N snapshot pairs.
+  double AbsoluteLambda(long pairs) const { return lambda_absolute ? *lambda_absolute : lambda * static_cast<double>(pairs); }
   /// Throws InputError naming `source`, the key and the bad value.
   void Validate() const;
   static IdentifyConfig FromJson(const nlohmann::json& json, const std::string& source);

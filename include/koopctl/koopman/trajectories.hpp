@@ -5,6 +5,8 @@
 // there is no input), sampled uniformly every dt seconds. Snapshot pairs (x_k, x_{k+1}) are taken
 // only inside an episode, never across two.
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
@@ -18,6 +20,9 @@ struct Trajectories {
   std::vector<MatrixX> states;  ///< episode e: samples x state_dim
   std::vector<MatrixX> inputs;  ///< episode e: samples x input_dim (0 cols if no input)
   std::string source;           ///< file name(s), for messages
+  /// How the timestamps were checked (io fills it): tolerance, mean_step, max_relative_deviation,
+  /// resample; recorded in the model's fit.
+  nlohmann::json time = nlohmann::json::object();
 
   /// Throws InputError (naming `source`) unless dt > 0, names match the column counts, every
   /// episode has matching state and input rows, and all values are finite.

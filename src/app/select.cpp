@@ -1,0 +1,243 @@
+#include "koopctl/app/select.hpp"
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "koopctl/app/identify.hpp"
+#include "koopctl/core/csv.hpp"
+#include "koopctl/core/error.hpp"
+#include "koopctl/io/output.hpp"
+#include "koopctl/io/trajectory.hpp"
+#include "koopctl/koopman/validate.hpp"
+#include "koopctl/version.hpp"
+
+namespace koopctl::app {
+namespace {
+
+struct Grid {
+  std::string text, path;
+  Json::json_pointer pointer;
+  Json values;
+};
+
+// "a.b[2].c" -> /a/b/2/c, refusing empty keys and malformed indices.
+Json::json_pointer Pointer(const std::string& path, const std::string& where) {
+  Json::json_pointer p;
+  size_t i = 0;
+  while (i < path.size()) {
+    const size_t end = path.find_first_of(".[", i);
+    const std::string key = path.substr(i, end == std::string::npos ? end : end - i);
+    KOOPCTL_THROW_UNLESS(!key.empty(), where << ": empty key in '" << path << "'");
+    p /= key;
+    i = end == std::string::npos ? path.size() : end;
+    while (i < path.size() && path[i] == '[') {
+      const size_t close = path.find(']', i);
+      const std::string index = path.substr(i + 1, close == std::string::npos ? close : close - i - 1);
+      KOOPCTL_THROW_UNLESS(close != std::string::npos && !index.empty() &&
+                               index.find_first_not_of("0123456789") == std::string::npos,
+                           where << ": expected [index] in '" << path << "'");
+      p /= static_cast<size_t>(std::stoul(index));
+      i = close + 1;
+    }
+    if (i < path.size()) {
+      KOOPCTL_THROW_UNLESS(path[i] == '.', where << ": expected '.' or '[' in '" << path << "'");
+      ++i;
+    }
+  }
+  return p;
+}
+
+Grid ParseGrid(const std::string& text, const Json& config, const std::string& config_source) {
+  const std::string where = "--grid " + text;
+  const size_t eq = text.find('=');
+  KOOPCTL_THROW_UNLESS(eq != std::string::npos && eq > 0, where << ": expected path=[v1,v2,...]");
+  Grid g;
+  g.text = text;
+  g.path = text.substr(0, eq);
+  g.pointer = Pointer(g.path, where);
+  try {
+    g.values = Json::parse(text.substr(eq + 1));
+  } catch (const Json::parse_error&) {
+    KOOPCTL_THROW(where << ": expected a JSON list of values after '='");
+  }
+  KOOPCTL_THROW_UNLESS(g.values.is_array() && !g.values.empty(), where << ": expected a non-empty JSON list of values");
+  // The key itself may be new (a default made explicit), its parent must be in the config.
+  KOOPCTL_THROW_UNLESS(config.contains(g.pointer.parent_pointer()),
+                       where << ": " << g.pointer.parent_pointer().to_string() << " is not in " << config_source);
+  return g;
+}
+
+struct Candidate {
+  Json values = Json::array();  ///< one per grid
+  Json config;
+  koopman::IdentifyConfig parsed;
+};
+
+std::vector<Candidate> Candidates(const std::vector<Grid>& grids, const Json& base, const std::string& source) {
+  std::vector<Candidate> out(1);
+  out[0].config = base;
+  for (const Grid& g : grids) {
+    std::vector<Candidate> next;
+    for (const Candidate& c : out)
+      for (const Json& v : g.values) {
+        Candidate d = c;
+        d.values.push_back(v);
+        d.config[g.pointer] = v;
+        next.push_back(std::move(d));
+      }
+    out = std::move(next);
+  }
+  for (size_t i = 0; i < out.size(); ++i)
+    out[i].parsed = koopman::IdentifyConfig::FromJson(out[i].config, source + " (candidate " + std::to_string(i) +
+                                                                         " " + out[i].values.dump() + ")");
+  return out;
+}
+
+koopman::Trajectories Subset(const koopman::Trajectories& all, int folds, int fold, bool held_out) {
+  koopman::Trajectories t = all;
+  t.states.clear();
+  t.inputs.clear();
+  for (size_t e = 0; e < all.states.size(); ++e) {
+    if ((static_cast<int>(e % folds) == fold) != held_out) continue;
+    t.states.push_back(all.states[e]);
+    t.inputs.push_back(all.inputs[e]);
+  }
+  t.source = all.source + (held_out ? " (fold " : " (all but fold ") + std::to_string(fold) + ")";
+  return t;
+}
+
+struct Score {
+  double mean_nrmse = 0;  ///< over the states
+  VectorX nrmse;
+};
+
+double Mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+double SampleStd(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  const double m = Mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+}  // namespace
+
+Json Select(const SelectArgs& args) {
+  const Json base = ReadJsonFile(args.config);
+  const std::string source = args.config.string();
+  const auto base_config = koopman::IdentifyConfig::FromJson(base, source);
+  KOOPCTL_THROW_UNLESS(args.folds >= 2, "--folds: expected an integer >= 2, got " << args.folds);
+  KOOPCTL_THROW_UNLESS(args.horizon >= 1, "--horizon: expected an integer >= 1, got " << args.horizon);
+  KOOPCTL_THROW_UNLESS(args.threads >= 0, "--threads: expected an integer >= 1, got " << args.threads);
+  std::vector<Grid> grids;
+  for (const auto& g : args.grid) grids.push_back(ParseGrid(g, base, source));
+  const std::vector<Candidate> candidates = Candidates(grids, base, source);
+  const koopman::Trajectories data =
+      io::ReadTrajectories(args.data, StateColumns(base_config), InputColumns(base_config), base_config.time);
+  KOOPCTL_THROW_UNLESS(static_cast<int>(data.states.size()) >= args.folds,
+                       data.source << ": " << data.states.size() << " episodes for --folds " << args.folds
+                                   << ": a fold is whole episodes, need at least one per fold");
+
+  // Every (candidate, fold) in its own slot: the result does not depend on the schedule.
+  const size_t jobs = candidates.size() * static_cast<size_t>(args.folds);
+  std::vector<Score> scores(jobs);
+  const int threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(size_t{0}, jobs, [&](size_t j) {
+      const Candidate& c = candidates[j / args.folds];
+      const int fold = static_cast<int>(j % args.folds);
+      const auto fit = koopman::Identify(Subset(data, args.folds, fold, false), c.parsed);
+      const auto val = koopman::Validate(fit.model, Subset(data, args.folds, fold, true), args.horizon);
+      scores[j] = {val.nrmse.mean(), val.nrmse};
+    });
+  });
+
+  Json table = Json::array();
+  std::ostringstream csv;
+  csv << "candidate";
+  for (const Grid& g : grids) csv << "," << g.path;
+  csv << ",mean_nrmse,std_nrmse\n";
+  // A candidate whose held-out prediction blows up in some fold (non-finite nrmse: an overfitted
+  // polynomial lift) scores +inf and cannot be the best; JSON shows it as null with the count.
+  std::optional<size_t> best;
+  std::vector<double> means;
+  auto number = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    std::vector<double> folds;
+    int diverged = 0;
+    VectorX per_state = VectorX::Zero(static_cast<long>(data.state_names.size()));
+    for (int f = 0; f < args.folds; ++f) {
+      folds.push_back(scores[i * args.folds + f].mean_nrmse);
+      diverged += std::isfinite(folds.back()) ? 0 : 1;
+      per_state += scores[i * args.folds + f].nrmse / static_cast<double>(args.folds);
+    }
+    means.push_back(diverged ? INFINITY : Mean(folds));
+    if (!diverged && (!best || means[i] < means[*best])) best = i;
+    Json values = Json::object();
+    for (size_t g = 0; g < grids.size(); ++g) values[grids[g].path] = candidates[i].values[g];
+    Json fold_json = Json::array(), state_json = Json::array();
+    for (double v : folds) fold_json.push_back(number(v));
+    for (double v : per_state) state_json.push_back(number(v));
+    table.push_back({{"candidate", i}, {"values", values}, {"mean_nrmse", number(means[i])},
+                     {"std_nrmse", diverged ? Json(nullptr) : Json(SampleStd(folds))}, {"diverged_folds", diverged},
+                     {"fold_nrmse", fold_json}, {"state_nrmse", state_json}});
+    csv << i;
+    for (const Json& v : candidates[i].values) csv << "," << v.dump();
+    csv << "," << (diverged ? "inf" : FormatDouble(means[i])) << "," << (diverged ? "nan" : FormatDouble(SampleStd(folds)))
+        << "\n";
+  }
+  if (!best) throw RunError(source + ": every candidate's held-out prediction diverged in some fold");
+
+  const koopman::IdentifyResult refit = koopman::Identify(data, candidates[*best].parsed);
+  Json model = ModelReport(refit);
+  Json files = Json::array();
+  for (const auto& d : args.data) files.push_back(d.string());
+  model["fit"]["data"] = files;
+  model["fit"]["config"] = candidates[*best].parsed.ToJson();
+  model["fit"]["koopctl_version"] = kVersion;
+  Json grid_json = Json::array();
+  for (const Grid& g : grids) grid_json.push_back({{"path", g.path}, {"values", g.values}});
+  Json result = {{"koopctl_version", kVersion},
+                 {"command", "select"},
+                 {"config", source},
+                 {"data", files},
+                 {"grid", grid_json},
+                 {"folds", args.folds},
+                 {"fold_rule", "episode i (over all files, in order) is in fold i mod folds"},
+                 {"horizon", args.horizon},
+                 {"score", "held-out nrmse at the horizon, averaged over the states"},
+                 {"episodes", data.states.size()},
+                 {"table", table},
+                 {"best", {{"candidate", *best}, {"values", table[*best]["values"]}, {"mean_nrmse", means[*best]},
+                           {"std_nrmse", table[*best]["std_nrmse"]}}}};
+  io::OutputSet out;
+  out.AddJson(args.out / "select.json", result);
+  out.Add(args.out / "select.csv", csv.str());
+  out.AddJson(args.out / "best_config.json", candidates[*best].config);
+  out.AddJson(args.out / "model.json", model);
+  out.Commit();
+  if (args.log) {
+    *args.log << "koopctl select: " << candidates.size() << " candidates x " << args.folds << " folds, horizon "
+              << args.horizon << ", " << threads << " threads\n";
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      *args.log << (i == *best ? "  * " : "    ") << candidates[i].values.dump() << "  nrmse ";
+      if (std::isfinite(means[i])) *args.log << means[i] << " ± " << table[i]["std_nrmse"].get<double>() << "\n";
+      else *args.log << "diverged in " << table[i]["diverged_folds"].get<int>() << " folds\n";
+    }
+  }
+  return result;
+}
+
+}  // namespace koopctl::app
