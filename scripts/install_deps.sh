@@ -5,9 +5,10 @@ set -euo pipefail
 packages=(
   build-essential cmake
   libeigen3-dev libceres-dev libsuitesparse-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev
+  libtbb-dev
+  libmatio-dev pkg-config
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
-  libtbb-dev
   python3 python3-pytest python3-numpy python3-pandas
 )
 missing=()

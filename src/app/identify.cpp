@@ -67,6 +67,11 @@ koopman::TimeOptions ModelTimeOptions(const koopman::KoopmanModel& model) {
 
 Json Identify(const IdentifyArgs& args) {
   const auto start = std::chrono::steady_clock::now();
+  std::vector<std::filesystem::path> inputs = args.data;
+  inputs.push_back(args.config);
+  std::vector<std::filesystem::path> outputs{args.out};
+  if (!args.lifted.empty()) outputs.push_back(args.lifted);
+  io::GuardOutputs(inputs, outputs);
   const Json config_json = ReadJsonFile(args.config);
   const auto config = koopman::IdentifyConfig::FromJson(config_json, args.config.string());
   const koopman::Trajectories data =
@@ -107,6 +112,11 @@ Json Identify(const IdentifyArgs& args) {
 }
 
 Json Validate(const ValidateArgs& args) {
+  std::vector<std::filesystem::path> inputs = args.data;
+  inputs.push_back(args.model);
+  std::vector<std::filesystem::path> outputs{args.out};
+  if (!args.predictions.empty()) outputs.push_back(args.predictions);
+  io::GuardOutputs(inputs, outputs);
   const Json model_json = ReadJsonFile(args.model);
   const auto model = koopman::KoopmanModel::FromJson(model_json, args.model.string());
   const koopman::TimeOptions time = ModelTimeOptions(model);

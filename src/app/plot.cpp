@@ -306,8 +306,27 @@ Json Plot(const PlotArgs& args) {
   if (report.is_object() && report.value("command", "") == "validate") {
     figures = internal::ValidationFigures(args.report, report, terminal,
                                           [&](const fs::path& file) { return ScriptPath(file, out); });
+    std::vector<fs::path> inputs{args.report}, outputs{out / "figures.md"};
+    if (report.contains("predictions") && report["predictions"].is_string())
+      inputs.push_back(args.report.parent_path() / report["predictions"].get<std::string>());
+    for (const auto& f : figures) {
+      outputs.push_back(out / (f.name + ".gp"));
+      outputs.push_back(out / (f.name + ".png"));
+    }
+    io::GuardOutputs(inputs, outputs);
   } else {
     const std::vector<Run> runs = LoadRuns(args.report, report, out);
+    {
+      // Figures may go beside the report (--out its folder), so compare the files plot writes, not
+      // the folder, with the files it reads.
+      std::vector<fs::path> inputs{args.report}, outputs{out / "figures.md"};
+      for (const Run& run : runs) inputs.emplace_back(run.table.source);
+      for (const Figure& f : Figures()) {
+        outputs.push_back(out / (f.name + ".gp"));
+        outputs.push_back(out / (f.name + ".png"));
+      }
+      io::GuardOutputs(inputs, outputs);
+    }
     const std::string source = ScriptPath(args.report, out);
     for (const Figure& f : Figures()) {
       std::vector<const Run*> shown;

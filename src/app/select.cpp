@@ -134,6 +134,9 @@ double SampleStd(const std::vector<double>& v) {
 }  // namespace
 
 Json Select(const SelectArgs& args) {
+  std::vector<std::filesystem::path> inputs = args.data;
+  inputs.push_back(args.config);
+  io::GuardOutputs(inputs, {args.out});
   const Json base = ReadJsonFile(args.config);
   const std::string source = args.config.string();
   const auto base_config = koopman::IdentifyConfig::FromJson(base, source);

@@ -1,6 +1,7 @@
 #include "koopctl/io/trajectory.hpp"
 
 #include "koopctl/core/csv.hpp"
+#include "koopctl/io/data_table.hpp"
 #include "koopctl/core/error.hpp"
 
 #include <algorithm>
@@ -53,7 +54,7 @@ struct RawEpisode {
 
 std::vector<RawEpisode> ReadEpisodes(const std::filesystem::path& file, const std::vector<std::string>& state_names,
                                      const std::vector<std::string>& input_names) {
-  const CsvTable table = ReadCsv(file);
+  const CsvTable table = ReadDataTable(file);
   const auto& t = table.columns[table.Column("t")];
   std::vector<const std::vector<double>*> state_cols, input_cols;
   for (const auto& name : state_names) state_cols.push_back(&table.columns[table.Column(name)]);
