@@ -1,6 +1,7 @@
 #pragma once
 // `koopctl plot REPORT.json --out DIR`: the seed paper's figures (Figs. 3–6) from a simulate
-// report, drawn by gnuplot.
+// report, drawn by gnuplot; from a validate report instead nrmse against horizon and predicted
+// against true states (src/app/plot_validation.hpp).
 //
 // One figure per quantity and joint, every run of the report overlaid and named in the legend:
 //   tracking_q<j>   q_j of each run and the reference q_j_ref   (paper Fig. 3)   t [s], q [rad]
