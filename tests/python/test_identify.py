@@ -44,8 +44,11 @@ def test_collected_csv_loads_with_pandas_and_numpy_defaults(work):
     assert table.dtype.names == tuple(frame.columns)
     assert table.shape == (40 * 1000,)
     assert np.all(np.isfinite(table["dq1"]))
-    # Same numbers through both readers (shortest round-trip decimals).
-    np.testing.assert_array_equal(table["tau2"], frame["tau2"].to_numpy())
+    # Same numbers through both readers: genfromtxt parses the shortest round-trip decimals
+    # exactly; pandas' default (fast, not round-trip) parser is off by a few ulp, hence 1e-12.
+    np.testing.assert_allclose(table["tau2"], frame["tau2"].to_numpy(), rtol=1e-12, atol=0)
+    exact = pd.read_csv(work / "train.csv", float_precision="round_trip")
+    np.testing.assert_array_equal(table["tau2"], exact["tau2"].to_numpy())
     sidecar = json.loads((work / "train.csv.json").read_text())
     for key in ("seed", "episodes", "samples", "sample_time", "koopctl_version", "command"):
         assert key in sidecar, key
