@@ -174,21 +174,17 @@ std::shared_ptr<Model> Identify(py::handle data, py::handle config) {
   const auto [json, source] = ConfigJson(config, "config");
   const auto parsed = koopman::IdentifyConfig::FromJson(json, source);
   const koopman::Trajectories trajectories =
-      io::TrajectoriesFromTables(Tables(data), app::StateColumns(parsed), app::InputColumns(parsed));
+      io::TrajectoriesFromTables(Tables(data), app::StateColumns(parsed), app::InputColumns(parsed), parsed.time);
   const Json model = app::ModelReport(koopman::Identify(trajectories, parsed));
   return std::make_shared<Model>(Model::FromJson(model, "identified model"));
 }
 
 py::dict Validate(const Model& model, py::handle data, const std::vector<int>& horizons) {
-  const koopman::Trajectories trajectories =
-      io::TrajectoriesFromTables(Tables(data), model.state_names(), model.input_names());
+  const koopman::Trajectories trajectories = io::TrajectoriesFromTables(
+      Tables(data), model.state_names(), model.input_names(), app::ModelTimeOptions(model));
   KOOPCTL_THROW_UNLESS(!horizons.empty(), "horizons: expected at least one horizon");
-  Json results = Json::array();
-  for (int h : horizons) {
-    Json one = koopman::Validate(model, trajectories, h).ToJson();
-    results.push_back(std::move(one));
-  }
-  return ToPython(Json{{"results", results}}).cast<py::dict>();
+  const Json report = koopman::Validate(model, trajectories, horizons).ToJson();
+  return ToPython(report).cast<py::dict>();
 }
 
 py::dict Tune(py::handle problem, const std::string& controller, std::optional<long> budget,

@@ -53,8 +53,9 @@ def validate(model, data, horizons=(1,)):
     """N-step prediction errors of a model, as ``koopctl validate MODEL DATA --horizon N``.
 
     For every window start k and horizon N: lift x_k once, roll the model forward with the
-    recorded inputs, compare to x_{k+N}. Returns ``{"results": [...]}``, one entry per horizon
-    with ``horizon``, ``names``, ``rmse`` and ``nrmse`` per state, and ``windows``.
+    recorded inputs, compare to x_{k+N}. Returns the validate report's content: ``horizon``,
+    ``names``, ``rmse``, ``nrmse`` (per state) and ``windows`` of the first horizon, and
+    ``per_horizon``: one such entry for every horizon, in the order given.
     """
     if isinstance(horizons, int):
         horizons = [horizons]
@@ -171,5 +172,5 @@ class KoopmanEstimator:
     def score(self, X, U=None, episodes=None):
         import numpy as np
         tables = self._tables(X, U, episodes, self.config_)
-        result = validate(self.model_, tables, [int(self.score_horizon)])["results"][0]
+        result = validate(self.model_, tables, [int(self.score_horizon)])
         return -float(np.mean(result["nrmse"]))

@@ -84,7 +84,7 @@ def test_predict_is_the_rollout_validate_scores(arm_data):
     # 1e-10: the same predictions, summed in another order (numpy's pairwise sum vs a loop).
     assert relative(rmse, np.array(reference["rmse"])) < 1e-10
     # And through the module's own validate, at several horizons in one call.
-    results = koopctl.validate(model, str(arm_data / "test.csv"), [1, horizon])["results"]
+    results = koopctl.validate(model, str(arm_data / "test.csv"), [1, horizon])["per_horizon"]
     assert [r["horizon"] for r in results] == [1, horizon]
     assert results[1]["rmse"] == reference["rmse"]
 
