@@ -157,8 +157,14 @@ TEST_P(MatLayouts, GiveTheCsvTableAndTheIdenticalModel) {
   std::ofstream(dir / "ident.json") << R"({"method": "edmdc", "state": ["q1", "q2", "dq1", "dq2"],
     "input": ["tau1", "tau2"], "dictionary": [{"type": "monomials", "degree": 2}],
     "regularization": {"type": "ridge", "lambda": 1e-10}})";
-  const Json from_csv = app::Identify({{dir / "data.csv"}, dir / "ident.json", dir / "csv_model.json"});
-  const Json from_mat = app::Identify({{dir / "data.mat"}, dir / "ident.json", dir / "mat_model.json"});
+  const auto fit = [&](const char* data, const char* model) {
+    app::IdentifyArgs args;
+    args.data = {dir / data};
+    args.config = dir / "ident.json";
+    args.out = dir / model;
+    return app::Identify(args);
+  };
+  const Json from_csv = fit("data.csv", "csv_model.json"), from_mat = fit("data.mat", "mat_model.json");
   for (const char* key : {"A", "B", "C", "eigenvalues"}) EXPECT_EQ(from_mat[key], from_csv[key]) << key;
   fs::remove_all(dir);
 }
