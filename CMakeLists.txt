@@ -70,12 +70,13 @@ target_link_libraries(koopctl_cli PRIVATE koopctl::koopctl CLI11::CLI11 koopctl_
 
 include(cmake/install.cmake)
 
+# Debian's interpreter by default, for the module and the Python tests: python3-numpy, -pandas
+# and -pytest are installed for it (a pyenv or virtualenv python3 earlier on PATH may lack them).
+# -DPython3_EXECUTABLE overrides.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 if(KOOPCTL_BUILD_PYTHON)
-  # Debian's interpreter by default: python3-numpy, -pandas and -pytest are installed for it
-  # (a pyenv or virtualenv python3 earlier on PATH may lack them). -DPython3_EXECUTABLE overrides.
-  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-    set(Python3_EXECUTABLE /usr/bin/python3)
-  endif()
   find_package(Python3 COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG)
   if(Python3_FOUND AND pybind11_FOUND)

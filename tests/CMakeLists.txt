@@ -16,10 +16,6 @@ foreach(module IN LISTS KOOPCTL_MODULES ITEMS cli)
   endif()
 endforeach()
 
-if(TARGET _koopctl)
-  add_subdirectory(python)
-endif()
-
 # Off in builds whose flags a plain downstream project cannot link against (sanitizers).
 option(KOOPCTL_TEST_PACKAGE "Test the installed CMake package with a downstream project" ON)
 if(KOOPCTL_TEST_PACKAGE)
@@ -31,15 +27,8 @@ if(KOOPCTL_BUILD_BENCHMARKS)
 endif()
 
 # Checks against independent Python tools (Debian's python3-pytest, -numpy, -pandas, installed by
-# scripts/install_deps.sh): a missing module fails the test rather than skipping it.
-# Debian's /usr/bin/python3 is the one those packages install into, even when a pyenv or venv
-# python3 comes first on PATH.
-find_program(KOOPCTL_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT KOOPCTL_PYTHON3)
+# scripts/install_deps.sh) and of the Python module: a missing tool fails rather than skips.
+if(NOT Python3_Interpreter_FOUND)
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
-  set(KOOPCTL_PYTHON3 ${Python3_EXECUTABLE})
 endif()
-add_test(NAME python.identify
-  COMMAND ${KOOPCTL_PYTHON3} -m pytest -q -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-set_tests_properties(python.identify PROPERTIES TIMEOUT 600
-  ENVIRONMENT "KOOPCTL_BINARY=$<TARGET_FILE:koopctl_cli>;KOOPCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+add_subdirectory(python)

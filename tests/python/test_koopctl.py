@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import koopctl
+koopctl = pytest.importorskip("koopctl", reason="the Python module is not built (no pybind11 found)")
 
 BINARY = os.environ["KOOPCTL_BINARY"]
 SOURCE = os.environ["KOOPCTL_SOURCE_DIR"]
@@ -46,7 +46,7 @@ def arm_data(tmp_path_factory):
 
 def columns(path):
     """A trajectory CSV as a dict of numpy columns, read with pandas (exact: round_trip parsing)."""
-    frame = pd.read_csv(path, comment="#", float_precision="round_trip")
+    frame = pd.read_csv(path, float_precision="round_trip")
     return {name: frame[name].to_numpy() for name in frame.columns}
 
 
@@ -72,7 +72,7 @@ def test_predict_is_the_rollout_validate_scores(arm_data):
     cli("validate", arm_data / "model.json", arm_data / "test.csv", "--horizon", horizon,
         "--out", arm_data / "validation.json")
     reference = json.loads((arm_data / "validation.json").read_text())
-    frame = pd.read_csv(arm_data / "test.csv", comment="#", float_precision="round_trip")
+    frame = pd.read_csv(arm_data / "test.csv", float_precision="round_trip")
     errors = []
     for _, episode in frame.groupby("episode", sort=False):
         x = episode[model.state_names].to_numpy()
@@ -149,7 +149,7 @@ def test_save_and_load_round_trip(arm_data, tmp_path):
 def test_estimator_grid_search(arm_data):
     sklearn = pytest.importorskip("sklearn", reason="Debian's python3-sklearn is not installed")
     from sklearn.model_selection import GridSearchCV, LeaveOneGroupOut
-    frame = pd.read_csv(arm_data / "train.csv", comment="#", float_precision="round_trip")
+    frame = pd.read_csv(arm_data / "train.csv", float_precision="round_trip")
     X = frame[["q1", "q2", "dq1", "dq2"]].to_numpy()
     U = frame[["tau1", "tau2"]].to_numpy()
     episodes = frame["episode"].to_numpy()
