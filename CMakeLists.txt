@@ -3,6 +3,7 @@ project(koopctl VERSION 0.2.0 DESCRIPTION "Data-driven control workbench for rob
 
 option(KOOPCTL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(KOOPCTL_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
+option(KOOPCTL_BUILD_PYTHON "Build the Python module when pybind11 and Python 3 are found" ON)
 
 option(KOOPCTL_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (any report aborts)" OFF)
 option(KOOPCTL_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
@@ -60,11 +61,30 @@ foreach(module IN LISTS KOOPCTL_MODULES)
   endif()
 endforeach()
 
+# The Python extension links the static library into a shared object.
+set_target_properties(koopctl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_executable(koopctl_cli src/cli/main.cpp)
 set_target_properties(koopctl_cli PROPERTIES OUTPUT_NAME koopctl)
 target_link_libraries(koopctl_cli PRIVATE koopctl::koopctl CLI11::CLI11 koopctl_warnings)
 
 include(cmake/install.cmake)
+
+# Debian's interpreter by default, for the module and the Python tests: python3-numpy, -pandas
+# and -pytest are installed for it (a pyenv or virtualenv python3 earlier on PATH may lack them).
+# -DPython3_EXECUTABLE overrides.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+if(KOOPCTL_BUILD_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+  if(Python3_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "koopctl: no pybind11 or Python 3 development files; the Python module is not built")
+  endif()
+endif()
 
 if(KOOPCTL_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)

@@ -7,8 +7,10 @@ packages=(
   libeigen3-dev libceres-dev libsuitesparse-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev
   libtbb-dev
   libmatio-dev pkg-config
+  pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-sklearn
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
+  python3 python3-pytest python3-numpy python3-pandas
 )
 missing=()
 for p in "${packages[@]}"; do

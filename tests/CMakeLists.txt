@@ -25,3 +25,10 @@ endif()
 if(KOOPCTL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# Checks against independent Python tools (Debian's python3-pytest, -numpy, -pandas, installed by
+# scripts/install_deps.sh) and of the Python module: a missing tool fails rather than skips.
+if(NOT Python3_Interpreter_FOUND)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+endif()
+add_subdirectory(python)

@@ -13,6 +13,7 @@
 #include "koopctl/core/error.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/report/gnuplot.hpp"
+#include "plot_validation.hpp"
 
 namespace koopctl::app {
 namespace {
@@ -367,9 +368,30 @@ Json RenderFigures(const fs::path& requested, const std::vector<GnuplotFigure>& 
   return summary;
 }
 
-Json Plot(const PlotArgs& args) {
-  const Json report = ReadJsonFile(args.report);
-  const fs::path out = OutputFolder(args.out);
+namespace {
+
+// The figures of a validate report (nrmse against horizon, predicted against true), guarded.
+std::vector<GnuplotFigure> ValidationFiguresGuarded(const PlotArgs& args, const Json& report, const fs::path& out,
+                                                    const std::string& terminal) {
+  std::vector<GnuplotFigure> figures;
+  for (auto& f : internal::ValidationFigures(args.report, report, terminal,
+                                             [&](const fs::path& file) { return ScriptPath(file, out); })) {
+    figures.push_back({f.name, std::move(f.script), std::move(f.caption)});
+  }
+  std::vector<fs::path> inputs{args.report}, outputs{out / "figures.md"};
+  if (report.contains("predictions") && report["predictions"].is_string())
+    inputs.push_back(args.report.parent_path() / report["predictions"].get<std::string>());
+  for (const auto& f : figures) {
+    outputs.push_back(out / (f.name + ".gp"));
+    outputs.push_back(out / (f.name + ".png"));
+  }
+  io::GuardOutputs(inputs, outputs);
+  return figures;
+}
+
+// The figures of a simulate report (the paper's Figs. 3-6 and the surfaces), guarded.
+std::vector<GnuplotFigure> RunFiguresGuarded(const PlotArgs& args, const Json& report, const fs::path& out,
+                                             const std::string& terminal) {
   const std::vector<Run> runs = LoadRuns(args.report, report, out);
   {
     // Figures may go beside the report (--out its folder), so compare the files plot writes, not
@@ -383,8 +405,6 @@ Json Plot(const PlotArgs& args) {
     io::GuardOutputs(inputs, outputs);
   }
   const std::string source = ScriptPath(args.report, out);
-
-  const std::string terminal = report::PngTerminal();
   std::vector<GnuplotFigure> figures;
   for (const Figure& f : Figures()) {
     if (!args.only.empty() && std::find(args.only.begin(), args.only.end(), f.name) == args.only.end()) continue;
@@ -396,7 +416,19 @@ Json Plot(const PlotArgs& args) {
     Rendered r = Draw(f, shown, runs, terminal, source, args.prefix);
     figures.push_back({args.prefix + f.name, std::move(r.script), std::move(r.caption)});
   }
+  return figures;
+}
 
+}  // namespace
+
+Json Plot(const PlotArgs& args) {
+  const Json report = ReadJsonFile(args.report);
+  const fs::path out = OutputFolder(args.out);
+  const std::string terminal = report::PngTerminal();
+  const bool validation = report.is_object() && report.value("command", "") == "validate";
+  const std::vector<GnuplotFigure> figures = validation ? ValidationFiguresGuarded(args, report, out, terminal)
+                                                        : RunFiguresGuarded(args, report, out, terminal);
+  const std::string source = ScriptPath(args.report, out);
   ScratchFolder scratch(out);
   io::OutputSet outputs;
   std::ostringstream md;

@@ -52,6 +52,12 @@ sim::SimResult SimulateModelSpace(control::ModelSpaceKfosmc& law, const io::Prob
   return result;
 }
 
+io::Problem LoadProblemFromJson(const SimulateArgs& args, const io::LoadOptions& load) {
+  Json json = args.problem_json;
+  for (const auto& assignment : args.overrides) io::ApplyOverride(json, assignment);
+  return io::LoadProblemJson(std::move(json), args.problem, load);
+}
+
 }  // namespace
 
 namespace {
@@ -107,12 +113,13 @@ RunOutcome RunController(const io::Problem& problem, io::NamedController& named)
   return {run, recorder.ToCsv()};
 }
 
-Json Simulate(const SimulateArgs& args) {
-  io::GuardOutputs({args.problem}, {args.out});
-  io::OutputSet out;
-  Json report = SimulateInto(args, out);
-  out.Commit();
-  return report;
+SimulateOutput RunSimulation(const SimulateArgs& args) {
+  // Without an output folder (the Python module) nothing will be written, so nothing to guard.
+  const bool writes = !args.out.empty();
+  if (writes && args.problem_json.is_null()) io::GuardOutputs({args.problem}, {args.out});
+  SimulateOutput output;
+  output.report = SimulateInto(args, output.files);
+  return output;
 }
 
 Json SimulateInto(const SimulateArgs& args, io::OutputSet& out) {
@@ -130,14 +137,18 @@ Json SimulateInto(const SimulateArgs& args, io::OutputSet& out) {
     const auto config = koopman::IdentifyConfig::FromJson(identify.json(), identify.Location());
     recipe.Finish();
     const koopman::IdentifyResult result = koopman::Identify(data.data, config);
+    out.AddJson(SidecarPath(args.out / (controller + "_data.csv")),
+                Provenance(data, "koopctl simulate " + args.problem.string() + " (inline recipe of " + controller + ")",
+                           args.problem.string()));
     out.Add(args.out / (controller + "_data.csv"), std::move(data.csv));
     out.AddJson(args.out / (controller + "_model.json"), ModelReport(result));
     recipes[controller] = {{"model", controller + "_model.json"}, {"data", controller + "_data.csv"},
                            {"collect", data.summary}};
     return std::make_shared<const koopman::KoopmanModel>(result.model);
   };
-  io::Problem problem = io::LoadProblem(args.problem, args.overrides, load);
-  io::GuardOutputs(io::ProblemFiles(problem), {args.out});
+  io::Problem problem = args.problem_json.is_null() ? io::LoadProblem(args.problem, args.overrides, load)
+                                                    : LoadProblemFromJson(args, load);
+  if (!args.out.empty()) io::GuardOutputs(io::ProblemFiles(problem), {args.out});
   CheckTrajectoryMemory(problem);
   Json report;
   report["koopctl_version"] = kVersion;
@@ -151,7 +162,13 @@ Json SimulateInto(const SimulateArgs& args, io::OutputSet& out) {
     report["runs"].push_back(std::move(outcome.summary));
   }
   out.AddJson(args.out / "report.json", report);
-  return report;
+  return {std::move(report), std::move(out)};
+}
+
+Json Simulate(const SimulateArgs& args) {
+  SimulateOutput output = RunSimulation(args);
+  output.files.Commit();
+  return std::move(output.report);
 }
 
 }  // namespace koopctl::app

@@ -8,7 +8,9 @@ koopctl_add_test(app
   ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/robust_cli_test.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/robust_cli_test.cpp
+
+  ${CMAKE_CURRENT_SOURCE_DIR}/identify_workflow_test.cpp)
 add_dependencies(app_test koopctl_cli)
 if(KOOPCTL_SANITIZE)
   target_compile_definitions(app_test PRIVATE KOOPCTL_SANITIZED=1)
