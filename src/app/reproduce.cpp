@@ -170,14 +170,14 @@ Json Reproduce(const ReproduceArgs& args) {
   Reproduction r;
   r.problem = in.problem;
   r.pid_other_output = in.pid_other_output;
-  r.report = SimulateInto({in.problem, kPaperControllers, {}, in.out}, data);  // 2. the paper's runs
+  r.report = SimulateInto({in.problem, kPaperControllers, {}, in.out, nullptr}, data);  // 2. the paper's runs
   r.laws = CompareLaws(in, data);                                              // 3.
   r.variants = RunVariants(in);                                                // 4.
   r.boundary = BisectStability(in.problem, "fosmc");                           // 5.
   r.energy = StudyEnergy();                                                    // 6.
   data.Add(in.out / "energy.csv", r.energy.csv);
   r.identification = StudyIdentification(in.collect, in.identify, in.out / "identification", data);  // 7.
-  r.mismatch = SimulateInto({in.mismatch, {}, {}, in.out / "mismatch"}, data);                        // 8.
+  r.mismatch = SimulateInto({in.mismatch, {}, {}, in.out / "mismatch", nullptr}, data);               // 8.
   // A tuning section (issue 7) belongs here: it measures, stages its files, and adds its claims.
   r.claims = ComputeClaims(in, r);  // 9.
   data.Commit();

@@ -162,7 +162,7 @@ Json SimulateInto(const SimulateArgs& args, io::OutputSet& out) {
     report["runs"].push_back(std::move(outcome.summary));
   }
   out.AddJson(args.out / "report.json", report);
-  return {std::move(report), std::move(out)};
+  return report;
 }
 
 Json Simulate(const SimulateArgs& args) {
