@@ -121,12 +121,15 @@ TEST(ControllerFactoryTest, KfosmcLeavesThePlantsLimitToThePlant) {
   auto arm = std::make_shared<model::TwoLinkArm>();
   arm->set_torque_limit(Vec2(0.5, 0.25));
   context.plant = arm;
-  const Json j = Json::parse(R"({"type": "kfosmc", "model": ")" + WriteDoubleIntegratorModel() + R"("})");
+  // The shortcut law: its first sample has no initial-value kick, so the command is the small
+  // (10.5, 7.5) worked out for the test below; the limit, not the law, is under test here.
+  const Json j = Json::parse(R"({"type": "kfosmc", "variant": "shortcut", "model": ")" + WriteDoubleIntegratorModel() +
+                             R"("})");
   ConfigNode node(j, "p.json", "controllers.c");
   auto c = MakeController(node, context);
   const ControlInput in{0.0, Vec2(0.3, 0.1), Vec2(0.0, 0.2), Vec2(0.3, 0.1), Vec2(1, 1), Vec2(0.5, -0.5)};
   const Vec2 tau = c->Compute(in);
-  EXPECT_NEAR((tau - Vec2(10.5, 7.5)).norm(), 0, 1e-7);  // the unclamped value of the test below
+  EXPECT_NEAR((tau - Vec2(10.5, 7.5)).norm(), 0, 1e-7);
   EXPECT_EQ(arm->Saturate(tau), Vec2(0.5, 0.25));
 }
 
@@ -135,7 +138,7 @@ TEST(ControllerFactoryTest, KfosmcClampsToItsTorqueLimit) {
                            WriteDoubleIntegratorModel() + R"("})";
   auto c = Make(spec);
   const ControlInput in{0.0, Vec2(0.3, 0.1), Vec2(0.0, 0.2), Vec2(0.3, 0.1), Vec2(1, 1), Vec2(0.5, -0.5)};
-  EXPECT_EQ(c->Compute(in), Vec2(0.5, 0.25));  // unclamped: (10.5, 7.5)
+  EXPECT_EQ(c->Compute(in), Vec2(0.5, 0.25));  // unclamped: (10.5, 7.5) with the shortcut law, more with the kick
 }
 
 TEST(ControllerFactoryTest, NominalModelCanDifferFromThePlant) {
