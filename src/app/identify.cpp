@@ -95,7 +95,6 @@ Json Identify(const IdentifyArgs& args) {
   model["fit"]["config"] = config.ToJson();
   model["fit"]["koopctl_version"] = kVersion;
   io::OutputSet out;
-  out.AddJson(args.out, model);
   if (!args.lifted.empty()) {
     out.Add(args.lifted, LiftedCsv(result.model, data));
     std::filesystem::path names = args.lifted;
@@ -106,6 +105,7 @@ Json Identify(const IdentifyArgs& args) {
                  {"note", "row k: episode, z = ψ(x̃_k) (z0..), φ_k = [u_k, ψ_u(x_k) ⊗ u_k] (phi0..) for every usable "
                           "sample k >= delay; snapshot pairs are consecutive rows of one episode"}});
   }
+  out.AddJson(args.out, model);  // last: the set's mark (io::OutputSet)
   out.Commit();
   if (args.log) *args.log << "koopctl identify: " << result.Summary();
   return model;

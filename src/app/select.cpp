@@ -226,10 +226,10 @@ Json Select(const SelectArgs& args) {
                  {"best", {{"candidate", *best}, {"values", table[*best]["values"]}, {"mean_nrmse", means[*best]},
                            {"std_nrmse", table[*best]["std_nrmse"]}}}};
   io::OutputSet out;
-  out.AddJson(args.out / "select.json", result);
   out.Add(args.out / "select.csv", csv.str());
   out.AddJson(args.out / "best_config.json", candidates[*best].config);
   out.AddJson(args.out / "model.json", model);
+  out.AddJson(args.out / "select.json", result);  // last: the set's mark (io::OutputSet)
   out.Commit();
   if (args.log) {
     *args.log << "koopctl select: " << candidates.size() << " candidates x " << args.folds << " folds, horizon "

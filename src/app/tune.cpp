@@ -210,11 +210,11 @@ TuneOutput RunTuning(const TuneArgs& args) {
                       {"evaluations_per_second", static_cast<double>(summary.evaluations) / tuning_seconds}};
 
   io::OutputSet out;
-  out.AddJson(args.out / "tune.json", result);
   out.AddJson(args.out / "tuned_problem.json", tuned);
   out.AddJson(args.out / "report.json", report);
   if (!t.model_json().is_null()) out.AddJson(args.out / model_file, t.model_json());
   out.Add(args.out / trajectory, std::move(run.trajectory));
+  out.AddJson(args.out / "tune.json", result);  // last: the set's mark (io::OutputSet)
   return {std::move(result), std::move(tuned), std::move(out)};
 }
 

@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <set>
 
 #include "koopctl/core/error.hpp"
 
@@ -57,6 +58,25 @@ bool WriteDurably(const fs::path& path, const std::string& content) {
   return ::close(fd) == 0 && synced;
 }
 
+/// Hidden, and named after the process, so that two commands writing the same folder do not
+/// collide and a leftover from a killed one is recognisable.
+fs::path TemporaryFor(const fs::path& path) {
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on `"." + std::string`.
+  std::string name = ".";
+  name += path.filename().string();
+  name += ".koopctl-tmp-";
+  name += std::to_string(::getpid());
+  return path.parent_path() / name;
+}
+
+/// fsyncs a folder, so that the renames and removals in it are on disk; false on failure.
+bool SyncFolder(const fs::path& folder) {
+  const int fd = ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool synced = ::fsync(fd) == 0;
+  return ::close(fd) == 0 && synced;
+}
+
 }  // namespace
 
 void GuardOutputs(const std::vector<fs::path>& inputs, const std::vector<fs::path>& outputs) {
@@ -83,40 +103,37 @@ void OutputSet::AddJson(fs::path path, const Json& json) {
 }
 
 void OutputSet::Commit() {
-  std::vector<std::pair<fs::path, fs::path>> staged;
-  const auto cleanup = [&staged] {
+  std::vector<std::pair<fs::path, fs::path>> staged;  // temporary, destination
+  const auto fail = [&staged](const std::string& what) {
     std::error_code ignored;
     for (const auto& [tmp, final_path] : staged) fs::remove(tmp, ignored);
+    throw RunError(what);
   };
   for (const auto& [path, content] : files_) {
     std::error_code ec;
     if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
-    if (ec) {
-      cleanup();
-      throw RunError(path.parent_path().string() + ": cannot create the folder: " + ec.message());
-    }
-    // Hidden, and named after the process, so that two commands writing the same folder do not
-    // collide and a leftover from a killed one is recognisable.
-    std::string name = ".";
-    name += path.filename().string();
-    name += ".koopctl-tmp-";
-    name += std::to_string(::getpid());
-    const fs::path tmp = path.parent_path() / name;
-    if (!WriteDurably(tmp, content)) {
-      const std::string why = std::strerror(errno);
-      staged.emplace_back(tmp, path);
-      cleanup();
-      throw RunError(path.string() + ": cannot write the file: " + why);
-    }
-    staged.emplace_back(tmp, path);
+    if (ec) fail(path.parent_path().string() + ": cannot create the folder: " + ec.message());
+    staged.emplace_back(TemporaryFor(path), path);
+    if (!WriteDurably(staged.back().first, content)) fail(path.string() + ": cannot write the file: " + std::strerror(errno));
+  }
+  // The last file is the set's mark: its old version is removed before any file moves and its new
+  // version moves last, so that whenever it is present every file of the set is from one commit.
+  if (staged.size() > 1) {
+    std::error_code ec;
+    const fs::path& mark = staged.back().second;
+    if (fs::remove(mark, ec) && !SyncFolder(mark.parent_path())) ec = {errno, std::generic_category()};
+    if (ec) fail(mark.string() + ": cannot remove the old file: " + ec.message());
   }
   for (const auto& [tmp, final_path] : staged) {
     std::error_code ec;
     fs::rename(tmp, final_path, ec);
-    if (ec) {
-      cleanup();
-      throw RunError(final_path.string() + ": cannot move the file into place: " + ec.message());
-    }
+    if (ec) fail(final_path.string() + ": cannot move the file into place: " + ec.message());
+  }
+  // Durable on return: the renames are entries of their folders.
+  std::set<fs::path> folders;
+  for (const auto& [tmp, final_path] : staged) folders.insert(final_path.parent_path());
+  for (const auto& folder : folders) {
+    if (!SyncFolder(folder)) throw RunError(folder.string() + ": cannot sync the folder: " + std::strerror(errno));
   }
   files_.clear();
 }

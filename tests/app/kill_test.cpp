@@ -1,7 +1,9 @@
 // Outputs stay whole when the process dies: `simulate` is SIGKILLed while it commits a large
 // report over an older one, at several moments of the commit, and every destination file is then
 // either the old file or the new one, byte for byte (io::OutputSet writes hidden temporaries and
-// renames them into place).
+// renames them into place). report.json is the set's mark: when it is there, the whole set is
+// the one it belongs to, old or new; a kill between the first and the last rename leaves no
+// report.json.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -120,19 +122,26 @@ TEST(KillTest, AKilledCommitLeavesEveryFileOldOrNewAndWhole) {
     killed_in_commit += !exited;
     const int delay_ms = static_cast<int>(1000 * fraction * commit);
     const auto found = Contents(target);
+    const bool marked = fs::exists(target / "report.json");
     int fresh = 0;
     for (const char* f : kFiles) {
+      if (!marked && std::string(f) == "report.json") continue;
       const bool whole = found.at(f) == old_files.at(f) || found.at(f) == new_files.at(f);
       EXPECT_TRUE(whole) << f << " after a kill " << delay_ms << " ms into the commit: " << found.at(f).size()
                          << " bytes, old " << old_files.at(f).size() << ", new " << new_files.at(f).size();
       fresh += found.at(f) == new_files.at(f);
     }
     std::cout << "kill " << delay_ms << " ms after the first temporary (commit " << static_cast<int>(1000 * commit)
-              << " ms): " << (exited ? "had exited" : "killed")
-              << ", " << fresh << " of 3 files new" << (HasTemporary(target) ? ", a temporary left" : "") << "\n";
-    // report.json is renamed last: a new report means every file is new.
-    if (found.at("report.json") == new_files.at("report.json")) {
-      EXPECT_EQ(fresh, 3) << delay_ms;
+              << " ms): " << (exited ? "had exited" : "killed") << ", " << fresh << " of 3 files new"
+              << (marked ? "" : ", no report.json") << (HasTemporary(target) ? ", a temporary left" : "") << "\n";
+    // A report present means its whole set: every file old with the old report, new with the new.
+    if (marked) {
+      const bool report_new = found.at("report.json") == new_files.at("report.json");
+      EXPECT_TRUE(found == (report_new ? new_files : old_files)) << delay_ms << " ms: " << fresh << " of 3 files new";
+    }
+    // Killed or not, the process never leaves the set without its report once it has exited.
+    if (exited) {
+      EXPECT_TRUE(marked) << delay_ms;
     }
   }
   EXPECT_GE(killed_in_commit, 1);

@@ -101,5 +101,43 @@ TEST(OutputSetTest, NothingAppearsBeforeCommit) {
   fs::remove_all(dir);
 }
 
+std::string Text(const fs::path& path) {
+  std::ifstream in(path);
+  std::string s;
+  in >> s;
+  return s;
+}
+
+// A commit that stops between its renames (here: the second destination is a folder, so its rename
+// fails, as a kill there would stop it) leaves the first file new and no mark, never the old mark
+// beside a new file. The kill test cannot aim at that window: the renames take microseconds.
+TEST(OutputSetTest, ACommitStoppedBetweenRenamesLeavesNoMark) {
+  const fs::path dir = Scratch("mark");
+  std::ofstream(dir / "a.txt") << "old";
+  std::ofstream(dir / "report.json") << "old";
+  fs::create_directories(dir / "b.txt" / "in_the_way");
+  OutputSet out;
+  out.Add(dir / "a.txt", "new");
+  out.Add(dir / "b.txt", "new");
+  out.Add(dir / "report.json", "new");
+  EXPECT_THROW(out.Commit(), RunError);
+  EXPECT_EQ(Text(dir / "a.txt"), "new");
+  EXPECT_FALSE(fs::exists(dir / "report.json"));
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
+  fs::remove_all(dir);
+}
+
+TEST(OutputSetTest, TheMarkIsReplacedLast) {
+  const fs::path dir = Scratch("mark_ok");
+  std::ofstream(dir / "report.json") << "old";
+  OutputSet out;
+  out.Add(dir / "a.txt", "new");
+  out.Add(dir / "report.json", "new");
+  out.Commit();
+  EXPECT_EQ(Text(dir / "a.txt"), "new");
+  EXPECT_EQ(Text(dir / "report.json"), "new");
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace koopctl::io

@@ -10,11 +10,16 @@
 // OutputSet: a command stages every file it writes; nothing appears at the destination until
 // Commit(), which writes each file to a hidden temporary name in the destination folder (same
 // file system), flushes and fsyncs it, then renames all of them into place, in the order they were
-// added (commands add their index file, e.g. report.json, last). rename(2) replaces a file
-// atomically, so a process killed at any moment (even SIGKILL) leaves every destination file
-// whole: old or new. A kill between two renames can leave some files new and later ones old; a
-// kill during a write can leave a hidden `.NAME.koopctl-tmp-PID` file behind, never a truncated
-// NAME.
+// added, and fsyncs the folders. rename(2) replaces a file atomically, so a process killed at any
+// moment (even SIGKILL) leaves every destination file whole: old or new, never truncated.
+//
+// A set of files cannot be swapped as a unit in a folder that may hold other files, so the last
+// file added is the set's mark: commands add their index file last (simulate report.json, tune
+// tune.json, select select.json, identify the model, collect the data CSV). Commit removes the old
+// mark before it moves any file and moves the new mark last. Whenever the mark is present, every
+// file of its set is from the same commit as the mark; a kill between the first and the last
+// rename leaves no mark (each file still whole, old or new). A kill during the writes can leave
+// a hidden `.NAME.koopctl-tmp-PID` file behind.
 
 #include <filesystem>
 #include <string>
