@@ -18,6 +18,12 @@ static_assert(kLanes == 4 && FastOperator::kWindow % kLanes == 0, "PushChannel s
 #else
 #define KOOPCTL_PUSH_CLONES
 #endif
+// No FMA contraction: GCC takes it as a function attribute, clang as a pragma in the body.
+#if defined(__GNUC__) && !defined(__clang__)
+#define KOOPCTL_NO_CONTRACT __attribute__((optimize("fp-contract=off")))
+#else
+#define KOOPCTL_NO_CONTRACT
+#endif
 
 // Σ_j U_j after U_j += rho_j leaving - sigma_j U_j, and Σ_k w_k x_k over the window, for one
 // channel: the whole cost of a push. U - sigma U rather than r U: sigma = 1 - r is exact where
@@ -26,9 +32,12 @@ static_assert(kLanes == 4 && FastOperator::kWindow % kLanes == 0, "PushChannel s
 // add's latency) and fix the summation order. Cloned for AVX2 (4 doubles per instruction) with a
 // portable fallback picked at load time; neither clone may contract to FMA, so both do the same
 // IEEE operations in the same order and give the same bits.
-KOOPCTL_PUSH_CLONES __attribute__((optimize("fp-contract=off"))) double PushChannel(
+KOOPCTL_PUSH_CLONES KOOPCTL_NO_CONTRACT double PushChannel(
     double* u, const double* sigma, const double* rho, std::size_t J, double leaving,
     const double* w, const double* x) {
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#endif
   double tail[kLanes] = {};
   for (std::size_t j = 0; j < J; j += kLanes) {
     for (int l = 0; l < kLanes; ++l) {
