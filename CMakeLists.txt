@@ -14,6 +14,10 @@ option(KOOPCTL_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (needs c
 if(KOOPCTL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    # What it leaves out, and why, is in the file.
+    add_compile_options(-fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/cmake/sanitize_ignorelist.txt)
+  endif()
 endif()
 if(KOOPCTL_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -60,6 +64,11 @@ foreach(module IN LISTS KOOPCTL_MODULES)
     include(src/${module}/sources.cmake)
   endif()
 endforeach()
+
+# Unity builds (-DCMAKE_UNITY_BUILD=ON, the sanitizer folder of scripts/test.sh) compile a few
+# files alone: they define names that another file of their target defines too, or use a type
+# that an earlier file of the batch only declares.
+set_source_files_properties(src/koopman/dictionaries/concatenation.cpp src/koopman/dictionaries/input_product.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # The Python extension links the static library into a shared object.
 set_target_properties(koopctl PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -10,6 +10,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-sklearn
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
+  clang libclang-rt-14-dev llvm
   python3 python3-pytest python3-numpy python3-pandas
 )
 missing=()

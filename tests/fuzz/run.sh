@@ -29,8 +29,12 @@ for target in "${targets[@]}"; do
   for d in $(seeds_for "$target"); do [ -d "$d" ] && seeds+=("$d"); done
   echo "fuzz: $target for $seconds s (seeds: ${seeds[*]})"
   # -timeout 10: no loader may take 10 s on one input; -rss_limit_mb 2048: nor 2 GiB.
+  # The whole log stays in BUILD_DIR/fuzz/<target>.log; the summary and any report are printed.
+  status=0
   "$build/tests/fuzz/${target}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$build/fuzz/$target-" "$corpus" "${seeds[@]}" 2>&1 |
-    grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::peak_rss_mb|==[0-9]+==|SUMMARY|.*ERROR|.*Test unit written)" || true
-  [ "${PIPESTATUS[0]}" -eq 0 ] || { echo "fuzz: $target found a failing input (see above)"; exit 1; }
+    -print_final_stats=1 -artifact_prefix="$build/fuzz/$target-" "$corpus" "${seeds[@]}" \
+    >"$build/fuzz/$target.log" 2>&1 || status=$?
+  grep -E "^(#[0-9]+[[:space:]]+DONE|stat::|==[0-9]+==|SUMMARY|.*ERROR|.*Test unit written|.*uncaught)" \
+    "$build/fuzz/$target.log" || true
+  [ "$status" -eq 0 ] || { echo "fuzz: $target found a failing input (see $build/fuzz/$target.log)"; exit 1; }
 done
