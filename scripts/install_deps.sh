@@ -10,7 +10,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-sklearn
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
-  python3 python3-pytest python3-numpy python3-pandas
+  python3 python3-pytest python3-numpy python3-pandas python3-jsonschema
 )
 missing=()
 for p in "${packages[@]}"; do

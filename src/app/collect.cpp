@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "koopctl/control/collect_spec.hpp"
 #include "koopctl/control/controllers/excitation.hpp"
 #include "koopctl/core/csv.hpp"
 #include "koopctl/core/error.hpp"
@@ -15,58 +16,21 @@
 namespace koopctl::app {
 namespace {
 
-struct Box {
-  Vec2 lo, hi;
-  Vec2 Draw(Rng& rng) const { return {rng.Uniform(lo[0], hi[0]), rng.Uniform(lo[1], hi[1])}; }
-};
-
-Box ReadBox(ConfigNode& node, const std::string& lo_key, const std::string& hi_key, Vec2 lo, Vec2 hi) {
-  Box box{node.Joint(lo_key, lo), node.Joint(hi_key, hi)};
-  for (int i = 0; i < 2; ++i) {
-    KOOPCTL_THROW_UNLESS(box.lo[i] <= box.hi[i], node.Where(lo_key) << "[" << i << "] = " << box.lo[i]
-                                                                    << " exceeds " << hi_key << "[" << i
-                                                                    << "] = " << box.hi[i]);
-  }
-  return box;
+Vec2 Draw(Rng& rng, const Vec2& lo, const Vec2& hi) {
+  return {rng.Uniform(lo[0], hi[0]), rng.Uniform(lo[1], hi[1])};
 }
 
 }  // namespace
 
 CollectedData CollectData(const model::ManipulatorPlant& plant, ConfigNode& node,
                           const sim::SimOptions& integration) {
-  const long episodes = node.Integer("episodes", std::nullopt, Range::Closed(1, 1e6));
-  const long samples = node.Integer("samples", std::nullopt, Range::Closed(2, 1e8));
-  const double dt = node.Number("sample_time", std::nullopt, Range::Positive());
-  const long seed = node.Integer("seed", std::nullopt, Range::NonNegative());
+  const auto spec = schema::Read<control::CollectSpec>(node);
+  const long episodes = spec.episodes, samples = spec.samples, seed = spec.seed;
+  const double dt = spec.sample_time;
   // Held in memory until written: 6 doubles per sample in the matrices, and the CSV row (8
   // numbers of at most about 24 bytes with their commas).
   CheckMemory(static_cast<double>(episodes) * static_cast<double>(samples) * (6 * 8 + 8 * 24), node.Location(),
               std::to_string(episodes) + " episodes x " + std::to_string(samples) + " samples");
-  Box q0{Vec2::Constant(-1), Vec2::Constant(1)}, dq0{Vec2::Zero(), Vec2::Zero()};
-  if (node.Optional("initial_state")) {
-    ConfigNode x0 = node.Child("initial_state");
-    q0 = ReadBox(x0, "q_min", "q_max", q0.lo, q0.hi);
-    dq0 = ReadBox(x0, "dq_min", "dq_max", dq0.lo, dq0.hi);
-    x0.Finish();
-  }
-  Box set_point{Vec2::Zero(), Vec2::Zero()};
-  std::optional<control::StabilizerParams> stabilizer;
-  if (node.Optional("stabilizer")) {
-    ConfigNode s = node.Child("stabilizer");
-    control::StabilizerParams p;
-    p.kp = s.Joint("kp", std::nullopt, Range::NonNegative());
-    p.kd = s.Joint("kd", std::nullopt, Range::NonNegative());
-    p.gravity_compensation = s.Boolean("gravity_compensation", true);
-    s.Finish();
-    stabilizer = p;
-  }
-  if (node.Optional("set_point")) {
-    ConfigNode s = node.Child("set_point");
-    set_point = ReadBox(s, "q_min", "q_max", set_point.lo, set_point.hi);
-    s.Finish();
-  }
-  const Json& excitation = node.Raw("excitation");
-  node.Finish();
 
   sim::SimOptions o = integration;
   o.control_period = dt;
@@ -86,12 +50,14 @@ CollectedData CollectData(const model::ManipulatorPlant& plant, ConfigNode& node
   for (long e = 0; e < episodes; ++e) {
     const std::uint64_t episode_seed = SubSeed(static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(e));
     Rng rng(episode_seed);
-    const sim::InitialState x0{q0.Draw(rng), dq0.Draw(rng)};
-    const Vec2 target = set_point.Draw(rng);
-    ConfigNode excitation_node(excitation, node.source(), node.path() + ".excitation");
+    const control::StateBox& box = spec.initial_state;
+    const Vec2 q0 = Draw(rng, box.q_min, box.q_max);
+    const Vec2 dq0 = Draw(rng, box.dq_min, box.dq_max);
+    const sim::InitialState x0{q0, dq0};
+    const Vec2 target = Draw(rng, spec.set_point.q_min, spec.set_point.q_max);
     std::shared_ptr<const control::ExcitationSignal> signal =
-        control::MakeExcitation(excitation_node, o.t_final, rng.Bits());
-    control::ExcitationController controller(signal, stabilizer, target, shared_plant);
+        control::MakeExcitation(spec.excitation, o.t_final, rng.Bits());
+    control::ExcitationController controller(signal, spec.stabilizer, target, shared_plant);
     MatrixX states(samples, 4), inputs(samples, 2);
     long k = 0;
     const auto record = [&](const sim::Sample& s) {

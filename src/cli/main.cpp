@@ -10,6 +10,7 @@
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/identify.hpp"
 #include "koopctl/app/reproduce.hpp"
+#include "koopctl/app/schema.hpp"
 #include "koopctl/app/select.hpp"
 #include "koopctl/app/plot.hpp"
 #include "koopctl/app/tune.hpp"
@@ -105,6 +106,10 @@ int main(int argc, char** argv) {
   tun->add_option("--set", tune.overrides, "Override a problem key: path=value (value as JSON)");
   tun->add_option("--out", tune.out, "Output folder")->required();
 
+  std::string schema_kind;
+  auto* sch = app.add_subcommand("schema", "Print the JSON Schema (draft 2020-12) of an input kind");
+  sch->add_option("kind", schema_kind, "problem | collect")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -129,6 +134,8 @@ int main(int argc, char** argv) {
       koopctl::app::Select(select);
     } else if (*rep) {
       koopctl::app::Reproduce(reproduce);
+    } else if (*sch) {
+      std::cout << koopctl::app::Schema(schema_kind).dump(2) << "\n";
     } else if (*plt) {
       koopctl::app::Plot(plot);
     } else if (*tun) {

@@ -9,33 +9,25 @@
 namespace koopctl::fractional {
 
 Form ParseForm(const std::string& text, const std::string& key) {
-  if (text == "rl" || text == "riemann_liouville") return Form::kRiemannLiouville;
-  if (text == "caputo") return Form::kCaputo;
-  KOOPCTL_THROW(key << ": expected \"rl\", \"riemann_liouville\" or \"caputo\", got \"" << text
-                    << "\"");
+  return schema::ParseEnum<Form>(text, key);
 }
 
 Method ParseMethod(const std::string& text, const std::string& key) {
-  if (text == "exact") return Method::kExact;
-  if (text == "fast") return Method::kFast;
-  KOOPCTL_THROW(key << ": expected \"exact\" or \"fast\", got \"" << text << "\"");
+  return schema::ParseEnum<Method>(text, key);
 }
 
-std::string ToString(Form form) {
-  return form == Form::kCaputo ? "caputo" : "riemann_liouville";
-}
+std::string ToString(Form form) { return schema::ToName(form); }
 
-std::string ToString(Method method) { return method == Method::kFast ? "fast" : "exact"; }
+std::string ToString(Method method) { return schema::ToName(method); }
 
-void OperatorOptions::Validate() const {
+void OperatorOptions::Validate(const std::string& where) const {
   KOOPCTL_THROW_UNLESS(method == Method::kExact || method == Method::kFast,
-                       "fractional method: unknown value " << static_cast<int>(method));
-  // Below ~1e-14 the weights themselves carry more rounding than that (recurrence, exp).
-  KOOPCTL_THROW_UNLESS(std::isfinite(tolerance) && tolerance >= 1e-14 && tolerance <= 1e-2,
-                       "fractional tolerance: expected a value in [1e-14, 1e-2], got "
-                           << tolerance);
-  KOOPCTL_THROW_UNLESS(max_samples >= 1,
-                       "fractional max_samples: expected >= 1, got " << max_samples);
+                       where << ".method: unknown value " << static_cast<int>(method));
+  // Below ~1e-14 the weights themselves carry more rounding than that (recurrence, exp). The
+  // reader declares the same range (kToleranceRange), so a file is refused with its key path.
+  KOOPCTL_THROW_UNLESS(kToleranceRange.Contains(tolerance),
+                       where << ".tolerance: expected " << kToleranceRange.Describe() << ", got " << tolerance);
+  KOOPCTL_THROW_UNLESS(max_samples >= 1, where << ".max_samples: expected >= 1, got " << max_samples);
 }
 
 std::unique_ptr<FractionalOperator> MakeOperator(double order, double h, int channels, Form form,

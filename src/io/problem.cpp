@@ -7,6 +7,7 @@
 #include "koopctl/control/factory.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/json_text.hpp"
+#include "koopctl/core/schema.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/model/plant_config.hpp"
 #include "koopctl/sim/config.hpp"
@@ -59,49 +60,31 @@ Problem LoadProblemJson(Json json, const std::filesystem::path& path, const Load
   p.json = std::move(json);
 
   ConfigNode top(p.json, p.source, "");
-  p.name = top.String("name", path.stem().string());
-  p.description = top.String("description", "");
-  {
-    ConfigNode node = top.Child("plant");
-    p.plant = model::MakePlant(node);
-  }
-  {
-    ConfigNode node = top.Child("initial_state");
-    p.initial_state = sim::ReadInitialState(node);
-  }
-  {
-    ConfigNode node = top.Child("reference");
-    p.reference = sim::MakeReference(node, p.base_dir);
-  }
-  if (top.Optional("disturbance")) {
-    ConfigNode node = top.Child("disturbance");
-    p.disturbance = sim::MakeDisturbance(node);
-  } else {
-    p.disturbance = std::make_unique<sim::NoDisturbance>();
-  }
-  {
-    ConfigNode node = top.Child("simulation");
-    // record_period belongs to the output, not the integration: read it here.
-    p.record_period = node.Number("record_period", 1e-3, Range::Positive());
-    p.simulation = sim::ReadSimOptions(node);
-  }
-  if (top.Optional("report")) {
-    ConfigNode node = top.Child("report");
-    p.error_times = node.Numbers("error_times", Range::NonNegative());
-    node.Finish();
-  }
-  // Sections read by other commands (collect, tune); `simulate` does not use them.
-  for (const char* section : {"collect", "cost", "tuning", "scenarios"}) top.Optional(section);
+  ProblemFile file;
+  schema::Read(top, &file);
+  p.name = file.name.value_or(path.stem().string());
+  p.description = file.description;
+  p.plant = model::MakePlant(file.plant);
+  p.initial_state = file.initial_state;
+  p.reference = sim::MakeReference(file.reference, p.base_dir);
+  p.disturbance = sim::MakeDisturbance(file.disturbance);
+  p.record_period = file.simulation.record_period;
+  p.simulation = file.simulation.options;
+  if (file.report) p.error_times = file.report->error_times;
+  if (!options.build_controllers) return p;
 
-  if (!options.build_controllers) {
-    top.Optional("controllers");
-    top.Finish();
-    return p;
-  }
   ConfigNode controllers = top.Child("controllers");
   std::vector<std::string> names;
-  for (const auto& item : p.json["controllers"].items()) names.push_back(item.key());
+  for (const auto& item : file.controllers.items) names.push_back(item.first);
   KOOPCTL_THROW_UNLESS(!names.empty(), controllers.Location() << ": expected at least one controller");
+  // Every block is read (a typo in a controller not run is still a typo); only the selected are
+  // built, since building one may run an inline model recipe.
+  std::vector<ConfigNode> blocks;
+  std::vector<control::ControllerSpec> specs;
+  for (const auto& name : names) {
+    blocks.push_back(controllers.Child(name));
+    specs.push_back(control::ReadController(blocks.back()));
+  }
   std::vector<std::string> selected = only.empty() ? names : only;
   for (const auto& name : selected) {
     if (std::find(names.begin(), names.end(), name) == names.end()) {
@@ -120,12 +103,10 @@ Problem LoadProblemJson(Json json, const std::filesystem::path& path, const Load
       return options.build_model(recipe, plant, p.simulation);
     };
   }
-  // Only the selected controllers are built: building one may run an inline model recipe.
   for (const auto& name : selected) {
-    ConfigNode spec = controllers.Child(name);
-    p.controllers.push_back({name, control::MakeController(spec, context)});
+    const size_t i = static_cast<size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+    p.controllers.push_back({name, control::BuildController(specs[i], blocks[i], context)});
   }
-  top.Finish();
   return p;
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "koopctl/core/error.hpp"
+#include "koopctl/core/random.hpp"
 #include "koopctl/koopman/dictionaries/concatenation.hpp"
 #include "json_util.hpp"
 
@@ -37,7 +38,7 @@ void BuildModelDictionaries(const nlohmann::json& spec, const DictionaryContext&
   for (size_t i = 0; i < items.size(); ++i) {
     DictionaryContext item_context = context;
     item_context.where = context.where + "[" + std::to_string(i) + "]";
-    item_context.seed = context.seed + 7919 * i;  // same streams as BuildList
+    item_context.seed = SubSeed(context.seed, i);  // same streams as BuildList
     std::shared_ptr<const Dictionary> item = MakeDictionary(items[i], item_context);
     (item->input_dim() > 0 ? input_items : state_items).push_back(std::move(item));
   }

@@ -58,9 +58,7 @@ void SimOptions::Validate(const std::string& where) const {
 }
 
 Integrator ParseIntegrator(const std::string& text, const std::string& key) {
-  if (text == "rk4") return Integrator::kRk4;
-  if (text == "dopri5" || text == "ode45" || text == "dormand_prince") return Integrator::kDormandPrince;
-  KOOPCTL_THROW(key << ": expected \"rk4\" or \"dopri5\" (alias \"ode45\"), got \"" << text << "\"");
+  return schema::ParseEnum<Integrator>(text, key);
 }
 
 std::string ToString(SimStatus status) { return status == SimStatus::kOk ? "ok" : "diverged"; }

@@ -15,21 +15,9 @@ Vec2 JointMetric(const Json& metrics, const std::string& key) {
 
 }  // namespace
 
-CostOptions CostOptions::FromConfig(ConfigNode& node) {
-  CostOptions o;
-  o.tracking = node.String("tracking", o.tracking, {"ise", "iae", "itae"});
-  o.w_tracking = node.Number("w_tracking", o.w_tracking, Range::NonNegative());
-  o.w_effort = node.Number("w_effort", o.w_effort, Range::NonNegative());
-  o.w_variation = node.Number("w_variation", o.w_variation, Range::NonNegative());
-  o.divergence_penalty = node.Number("divergence_penalty", o.divergence_penalty, Range::Positive());
-  node.Finish();
-  return o;
-}
+CostOptions CostOptions::FromConfig(ConfigNode& node) { return schema::Read<CostOptions>(node); }
 
-Json CostOptions::ToJson() const {
-  return {{"tracking", tracking},       {"w_tracking", w_tracking},   {"w_effort", w_effort},
-          {"w_variation", w_variation}, {"divergence_penalty", divergence_penalty}};
-}
+Json CostOptions::ToJson() const { return schema::Write(*this); }
 
 Json CostTerms::ToJson() const {
   const auto pair = [](const Vec2& v) { return Json::array({v[0], v[1]}); };

@@ -98,6 +98,38 @@ TEST(ControllerFactoryTest, ErrorsNameTheKey) {
   EXPECT_EQ(message(R"({"type": "pid", "kp": [1, 2, 3]})"),
             "koopctl: p.json: controllers.c.kp: expected a number or an array of 2 numbers (one per "
             "joint), got [1,2,3]");
+  // The reader's range for fractional.tolerance is the operator's, [1e-14, 1e-2] (it was (0, 1)
+  // here, so 0.5 passed the reader and failed in the operator with no file or key).
+  EXPECT_EQ(message(R"({"type": "fosmc", "fractional": {"method": "fast", "tolerance": 0.5}})"),
+            "koopctl: p.json: controllers.c.fractional.tolerance: expected a finite number >= 1e-14 and <= "
+            "0.01, got 0.5");
+  EXPECT_EQ(message(R"({"type": "fosmc", "fractional": {"form": {"derivative": "caputo", "integrl": "rl"}}})"),
+            "koopctl: p.json: controllers.c.fractional.form.integrl: unknown key (did you mean \"integral\"?)");
+}
+
+TEST(ControllerFactoryTest, FractionalValidationNamesItsLocation) {
+  // The path that does not go through the reader (tuning sets gains on built parameters).
+  FosmcParams p;
+  p.fractional.tolerance = 0.5;
+  try {
+    p.Validate("p.json: controllers.fosmc");
+    FAIL() << "accepted tolerance 0.5";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "koopctl: p.json: controllers.fosmc.fractional.tolerance: expected a finite number >= 1e-14 and "
+              "<= 0.01, got 0.5");
+  }
+}
+
+TEST(ControllerFactoryTest, ModelSpaceEntriesMustBeNumbers) {
+  const std::string path = ::testing::TempDir() + "/koopctl_model_space_string_entry.json";
+  std::ofstream(path) << R"({"A": [[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, "x"], [0, 0, 0, 0]]})";
+  try {
+    Make(R"({"type": "kfosmc", "mode": "model_space", "model": ")" + path + R"("})");
+    FAIL() << "accepted a string entry";
+  } catch (const InputError& e) {  // not nlohmann's type_error (exit 1, no file or key)
+    EXPECT_EQ(std::string(e.what()), "koopctl: " + path + ": A[2][3]: expected a finite number, got \"x\"");
+  }
 }
 
 TEST(ControllerFactoryTest, KfosmcInvertsTheModelsInputGain) {

@@ -20,11 +20,115 @@
 #include <vector>
 
 #include "koopctl/control/controller.hpp"
+#include "koopctl/control/controllers/fosmc.hpp"
+#include "koopctl/control/controllers/pid.hpp"
 #include "koopctl/core/config.hpp"
+#include "koopctl/core/schema.hpp"
 #include "koopctl/koopman/model.hpp"
 #include "koopctl/model/manipulator_plant.hpp"
+#include "koopctl/model/plant_config.hpp"
 
 namespace koopctl::control {
+
+/// `fractional.form`: one form for both groups ("rl", "caputo") or {"derivative", "integral"}.
+struct FormSpec {
+  fractional::Form derivative = FosmcParams{}.derivative_form;
+  fractional::Form integral = FosmcParams{}.integral_form;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("derivative", &derivative, "form of the α (derivative) group"));
+    a->Visit(schema::Nvp("integral", &integral, "form of the β (integral) group"));
+  }
+  static void ReadFrom(ConfigNode& node, const std::string& key, FormSpec* value);
+  static Json ToJson(const FormSpec& value);
+  static Json JsonSchema();
+};
+
+/// The "fractional" block of fosmc and kfosmc; its defaults are FosmcParams'.
+struct FractionalSpec {
+  fractional::Method method = FosmcParams{}.fractional.method;
+  double tolerance = FosmcParams{}.fractional.tolerance;
+  FormSpec form;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("method", &method, "exact (full memory) or fast (near-constant cost per step)"));
+    a->Visit(schema::Nvp("tolerance", &tolerance, "fast method: bound on the relative weight error")
+                 .In(fractional::OperatorOptions::kToleranceRange));
+    a->Visit(schema::Nvp("form", &form, "Riemann–Liouville or Caputo, for both groups or per group"));
+  }
+  void ApplyTo(FosmcParams* p) const;
+};
+
+struct PidSpec {
+  static constexpr const char* kType = "pid";
+  PidParams params;
+  std::optional<model::PlantSpec> model;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    params.Serialize(a);
+    a->Visit(schema::Nvp("model", &model, "the controller's nominal plant; absent: the simulated one")
+                 .TypeOptional());
+  }
+  void Validate(const std::string& where) const { params.Validate(where); }
+};
+
+struct FosmcSpec {
+  static constexpr const char* kType = "fosmc";
+  FosmcParams params;
+  FractionalSpec fractional;
+  std::optional<model::PlantSpec> model;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    params.Serialize(a);
+    a->Visit(schema::Nvp("fractional", &fractional, "the Grünwald–Letnikov operators"));
+    a->Visit(schema::Nvp("model", &model, "the controller's nominal plant; absent: the simulated one")
+                 .TypeOptional());
+  }
+  void Validate(const std::string& where) const;
+};
+
+enum class KfosmcMode { kArm, kModelSpace };
+inline std::span<const schema::Choice<KfosmcMode>> Choices(KfosmcMode) {
+  static constexpr schema::Choice<KfosmcMode> kNames[] = {{KfosmcMode::kArm, "arm"},
+                                                          {KfosmcMode::kModelSpace, "model_space"}};
+  return kNames;
+}
+
+struct KfosmcSpec {
+  static constexpr const char* kType = "kfosmc";
+  FosmcParams params;
+  FractionalSpec fractional;
+  KfosmcMode mode = KfosmcMode::kArm;
+  double regularization = 1e-9;
+  std::optional<Vec2> torque_limit;
+  Json model;  ///< a model file path, or an inline recipe {"collect", "identify"}
+  template <class Archive>
+  void Serialize(Archive* a) {
+    params.Serialize(a);
+    a->Visit(schema::Nvp("fractional", &fractional, "the Grünwald–Letnikov operators"));
+    a->Visit(schema::Nvp("mode", &mode, "drive the arm, or the paper's linear model space (eqs. 34–42)"));
+    a->Visit(schema::Nvp("regularization", &regularization, "λ of the regularized input inversion, per trace/2")
+                 .In(Range::NonNegative()));
+    a->Visit(schema::Nvp("torque_limit", &torque_limit, "clamp of the command per joint [N·m]; null: the plant's")
+                 .In(Range::Positive()));
+    a->Visit(schema::Nvp("model", &model, "a model file (relative to the problem) or a recipe {collect, identify}")
+                 .Required()
+                 .Schema(R"({"oneOf": [{"type": "string"},
+                                      {"type": "object", "required": ["collect", "identify"],
+                                       "properties": {"collect": {"type": "object"}, "identify": {"type": "object"}},
+                                       "additionalProperties": false}]})"));
+  }
+  void Validate(const std::string& where) const;
+};
+
+struct ZeroTorqueSpec {
+  static constexpr const char* kType = "none";
+  template <class Archive>
+  void Serialize(Archive*) {}
+};
+
+/// Every controller type: the registry (the block's "type" picks one).
+using ControllerSpec = std::variant<PidSpec, FosmcSpec, KfosmcSpec, ZeroTorqueSpec>;
 
 struct ControllerContext {
   std::shared_ptr<const model::ManipulatorPlant> plant;  ///< the simulated plant
@@ -41,7 +145,13 @@ struct ControllerContext {
 /// Every registered type, for messages and the contract test.
 std::vector<std::string> ControllerTypes();
 
-/// Reads and finishes `spec`. Throws InputError naming the key.
-std::unique_ptr<Controller> MakeController(ConfigNode& spec, const ControllerContext& context);
+/// Reads and finishes a controller block. Throws InputError naming the key.
+ControllerSpec ReadController(ConfigNode& block);
+/// Builds a controller read from `block` (named in messages; a model file or recipe is read
+/// here). Throws InputError naming the key.
+std::unique_ptr<Controller> BuildController(const ControllerSpec& spec, ConfigNode& block,
+                                            const ControllerContext& context);
+/// ReadController, then BuildController.
+std::unique_ptr<Controller> MakeController(ConfigNode& block, const ControllerContext& context);
 
 }  // namespace koopctl::control

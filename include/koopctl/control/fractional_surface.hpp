@@ -65,6 +65,12 @@ inline const char* ToString(SurfaceVariant variant) {
   }
   return "?";
 }
+inline std::span<const schema::Choice<SurfaceVariant>> Choices(SurfaceVariant) {
+  static constexpr schema::Choice<SurfaceVariant> kNames[] = {{SurfaceVariant::kCorrected, "corrected"},
+                                                              {SurfaceVariant::kShortcut, "shortcut"},
+                                                              {SurfaceVariant::kPaper, "paper"}};
+  return kNames;
+}
 
 template <int N>
 class FractionalSurface {

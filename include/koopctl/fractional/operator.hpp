@@ -29,10 +29,22 @@
 #include <span>
 #include <string>
 
+#include "koopctl/core/schema.hpp"
+
 namespace koopctl::fractional {
 
 enum class Form { kRiemannLiouville, kCaputo };
 enum class Method { kExact, kFast };
+inline std::span<const schema::Choice<Form>> Choices(Form) {
+  static constexpr schema::Choice<Form> kNames[] = {{Form::kRiemannLiouville, "rl", true},
+                                                    {Form::kRiemannLiouville, "riemann_liouville"},
+                                                    {Form::kCaputo, "caputo"}};
+  return kNames;
+}
+inline std::span<const schema::Choice<Method>> Choices(Method) {
+  static constexpr schema::Choice<Method> kNames[] = {{Method::kExact, "exact"}, {Method::kFast, "fast"}};
+  return kNames;
+}
 
 /// Parses "rl" / "riemann_liouville" / "caputo" and "exact" / "fast"; throws InputError naming `key`.
 Form ParseForm(const std::string& text, const std::string& key);
@@ -41,13 +53,15 @@ std::string ToString(Form form);
 std::string ToString(Method method);
 
 struct OperatorOptions {
+  /// The tolerances the fast method supports (soe.hpp): [1e-14, 1e-2].
+  static constexpr Range kToleranceRange{1e-14, 1e-2, false, false};
   Method method = Method::kExact;
   /// kFast only: bound on the relative error of the compressed weights (see the method's doc).
   double tolerance = 1e-10;
   /// Largest number of samples the operator will see (kFast may size its compression from it).
   long max_samples = 100'000'000;
-  /// Throws InputError naming the field and the bad value.
-  void Validate() const;
+  /// Throws InputError naming the field (under `where`, the block's location) and the bad value.
+  void Validate(const std::string& where = "fractional") const;
 };
 
 class FractionalOperator {

@@ -11,8 +11,12 @@
 #include <vector>
 
 #include "koopctl/control/controller.hpp"
+#include "koopctl/control/collect_spec.hpp"
 #include "koopctl/control/factory.hpp"
 #include "koopctl/core/config.hpp"
+#include "koopctl/core/schema.hpp"
+#include "koopctl/model/plant_config.hpp"
+#include "koopctl/sim/config.hpp"
 #include "koopctl/koopman/model.hpp"
 #include "koopctl/model/manipulator_plant.hpp"
 #include "koopctl/sim/disturbance.hpp"
@@ -20,6 +24,53 @@
 #include "koopctl/sim/simulation.hpp"
 
 namespace koopctl::io {
+
+/// The "report" block.
+struct ReportSpec {
+  std::vector<double> error_times{4.0};
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("error_times", &error_times, "times [s] at which metrics.error_at reports the error")
+                 .In(Range::NonNegative())
+                 .Required());
+  }
+};
+
+/// A problem file as declared (the schema of kind `problem`); LoadProblem builds a Problem from it.
+/// Sections other commands read (collect, cost, tuning, scenarios) and the controllers are kept raw
+/// here and read by the command that uses them.
+struct ProblemFile {
+  std::string schema_uri;
+  std::optional<std::string> name;  ///< absent: the file's stem
+  std::string description;
+  model::PlantSpec plant;
+  sim::InitialState initial_state;
+  sim::ReferenceSpec reference;
+  sim::DisturbanceSpec disturbance;
+  sim::SimulationSpec simulation;
+  std::optional<ReportSpec> report;
+  schema::DeferredMap<control::ControllerSpec> controllers;
+  schema::Deferred<control::CollectSpec> collect;
+  schema::Deferred<Json> cost, tuning, scenarios;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using schema::Nvp;
+    a->Visit(Nvp("$schema", &schema_uri, "the JSON Schema of this file, for editors (ignored by koopctl)"));
+    a->Visit(Nvp("name", &name, "names the problem in reports; absent: the file name"));
+    a->Visit(Nvp("description", &description, "free text"));
+    a->Visit(Nvp("plant", &plant, "the simulated plant").Required().TypeOptional());
+    a->Visit(Nvp("initial_state", &initial_state, "the state at t = 0").Required());
+    a->Visit(Nvp("reference", &reference, "the joint reference q_d(t)").Required());
+    a->Visit(Nvp("disturbance", &disturbance, "torque disturbance d(t); absent: none"));
+    a->Visit(Nvp("simulation", &simulation, "integration and sampling").Required());
+    a->Visit(Nvp("report", &report, "what the report adds"));
+    a->Visit(Nvp("controllers", &controllers, "the controllers to run, by name"));
+    a->Visit(Nvp("collect", &collect, "data collection (koopctl collect)"));
+    a->Visit(Nvp("cost", &cost, "the tuning cost (koopctl tune)"));
+    a->Visit(Nvp("tuning", &tuning, "tuning blocks per controller (koopctl tune)"));
+    a->Visit(Nvp("scenarios", &scenarios, "scenario set for robust tuning (koopctl tune)"));
+  }
+};
 
 struct NamedController {
   std::string name;

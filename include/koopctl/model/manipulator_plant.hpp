@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 
+#include "koopctl/core/schema.hpp"
 #include "koopctl/core/types.hpp"
 
 namespace koopctl::model {
@@ -20,6 +21,14 @@ struct FrictionParams {
   Vec2 viscous = Vec2::Zero();  ///< b_i [N·m·s/rad], >= 0
   Vec2 coulomb = Vec2::Zero();  ///< c_i [N·m], >= 0
   double smoothing_velocity = 1e-3;  ///< v_s [rad/s] of tanh(q̇ / v_s), > 0
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("viscous", &viscous, "viscous coefficient b per joint [N·m·s/rad]")
+                 .In(Range::NonNegative()));
+    a->Visit(schema::Nvp("coulomb", &coulomb, "Coulomb level c per joint [N·m]").In(Range::NonNegative()));
+    a->Visit(schema::Nvp("smoothing_velocity", &smoothing_velocity, "v_s of tanh(dq / v_s) [rad/s]")
+                 .In(Range::Positive()));
+  }
 };
 
 /// M(q), h(q, q̇) and G(q) at one state (see ManipulatorPlant::Terms).

@@ -13,17 +13,33 @@
 
 #include <string>
 
+#include "koopctl/core/schema.hpp"
 #include "koopctl/model/manipulator_plant.hpp"
 
 namespace koopctl::model {
 
 enum class CoriolisForm { kLagrange, kPaper };
+inline std::span<const schema::Choice<CoriolisForm>> Choices(CoriolisForm) {
+  static constexpr schema::Choice<CoriolisForm> kNames[] = {{CoriolisForm::kLagrange, "lagrange"},
+                                                            {CoriolisForm::kPaper, "paper"}};
+  return kNames;
+}
 
 struct TwoLinkArmParams {
   double m1 = 1.0, m2 = 1.0;  ///< [kg], > 0
   double l1 = 1.0, l2 = 1.0;  ///< [m], > 0
   double g = 9.81;            ///< [m/s²], >= 0
   CoriolisForm coriolis = CoriolisForm::kLagrange;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("m1", &m1, "mass of link 1 [kg]").In(Range::Positive()));
+    a->Visit(schema::Nvp("m2", &m2, "mass of link 2 [kg]").In(Range::Positive()));
+    a->Visit(schema::Nvp("l1", &l1, "length of link 1 [m]").In(Range::Positive()));
+    a->Visit(schema::Nvp("l2", &l2, "length of link 2 [m]").In(Range::Positive()));
+    a->Visit(schema::Nvp("g", &g, "gravitational acceleration [m/s²]").In(Range::NonNegative()));
+    a->Visit(schema::Nvp("coriolis", &coriolis,
+                         "Coriolis/centrifugal vector: the Lagrangian one or the paper's printed one"));
+  }
   /// Throws InputError naming the field (prefixed by `where`) and the bad value.
   void Validate(const std::string& where = "plant") const;
 };

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "koopctl/control/controller.hpp"
+#include "koopctl/core/schema.hpp"
 #include "koopctl/model/manipulator_plant.hpp"
 #include "koopctl/sim/disturbance.hpp"
 #include "koopctl/sim/reference.hpp"
@@ -24,6 +25,13 @@
 namespace koopctl::sim {
 
 enum class Integrator { kRk4, kDormandPrince };
+inline std::span<const schema::Choice<Integrator>> Choices(Integrator) {
+  static constexpr schema::Choice<Integrator> kNames[] = {{Integrator::kRk4, "rk4"},
+                                                          {Integrator::kDormandPrince, "dopri5"},
+                                                          {Integrator::kDormandPrince, "ode45", true},
+                                                          {Integrator::kDormandPrince, "dormand_prince", true}};
+  return kNames;
+}
 
 struct SimOptions {
   double t_final = 20;         ///< [s], > 0
@@ -33,6 +41,20 @@ struct SimOptions {
   double rtol = 1e-8, atol = 1e-10;  ///< Dormand–Prince tolerances
   double max_velocity = 1e3;   ///< |q̇| [rad/s] beyond which the run counts as diverged
   double max_steps = 1e8;      ///< refuse runs whose step count would exceed this
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("t_final", &t_final, "end time [s]").In(Range::Positive()));
+    a->Visit(schema::Nvp("control_period", &control_period, "control period T [s] (zero-order hold)")
+                 .In(Range::Positive()));
+    a->Visit(schema::Nvp("integrator", &integrator, "fixed-step RK4 or adaptive Dormand–Prince 5(4)"));
+    a->Visit(schema::Nvp("max_step", &max_step, "RK4 substep bound [s]").In(Range::Positive()));
+    a->Visit(schema::Nvp("rtol", &rtol, "Dormand–Prince relative tolerance").In(Range::Positive()));
+    a->Visit(schema::Nvp("atol", &atol, "Dormand–Prince absolute tolerance").In(Range::Positive()));
+    a->Visit(schema::Nvp("max_velocity", &max_velocity, "|dq| [rad/s] beyond which the run counts as diverged")
+                 .In(Range::Positive()));
+    a->Visit(schema::Nvp("max_steps", &max_steps, "refuse runs whose integrator step count would exceed this")
+                 .In(Range::Positive()));
+  }
   /// Number of control samples N (t_final / T, rounded when within 1e-9 of an integer).
   long samples() const;
   /// RK4 substeps per control period.
@@ -70,6 +92,11 @@ struct SimResult {
 
 struct InitialState {
   Vec2 q = Vec2::Zero(), dq = Vec2::Zero();
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("q", &q, "joint angles at t = 0 [rad]").Required());
+    a->Visit(schema::Nvp("dq", &dq, "joint velocities at t = 0 [rad/s]"));
+  }
 };
 
 /// Runs the closed loop. The controller is Reset() first. Throws InputError if options are invalid.

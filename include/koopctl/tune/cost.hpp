@@ -17,6 +17,7 @@
 #include <string>
 
 #include "koopctl/core/config.hpp"
+#include "koopctl/core/schema.hpp"
 
 namespace koopctl::tune {
 
@@ -26,6 +27,16 @@ struct CostOptions {
   double w_effort = 1e-4;         ///< weight of ∫τ² dt [N²m²s]
   double w_variation = 0;         ///< weight of Σ|Δτ| [N m], the chattering index
   double divergence_penalty = 1e6;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using schema::Nvp;
+    a->Visit(Nvp("tracking", &tracking, "the tracking metric: ∫e² dt, ∫|e| dt or ∫t|e| dt").OneOf({"ise", "iae", "itae"}));
+    a->Visit(Nvp("w_tracking", &w_tracking, "weight of the tracking metric").In(Range::NonNegative()));
+    a->Visit(Nvp("w_effort", &w_effort, "weight of ∫τ² dt [N²m²s]").In(Range::NonNegative()));
+    a->Visit(Nvp("w_variation", &w_variation, "weight of Σ|Δτ| [N m], the chattering index").In(Range::NonNegative()));
+    a->Visit(Nvp("divergence_penalty", &divergence_penalty, "cost of a run that diverges at t = 0 is twice this")
+                 .In(Range::Positive()));
+  }
 
   /// Reads and finishes a `cost` block; InputError names the key and the bad value.
   static CostOptions FromConfig(ConfigNode& node);

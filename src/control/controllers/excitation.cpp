@@ -65,25 +65,26 @@ class HeldRandom final : public ExcitationSignal {
 
 }  // namespace
 
+std::unique_ptr<ExcitationSignal> MakeExcitation(const ExcitationSpec& spec, double duration,
+                                                 std::uint64_t seed) {
+  if (const auto* m = std::get_if<MultisineSpec>(&spec)) {
+    return std::make_unique<Multisine>(m->amplitude, m->bandwidth, static_cast<int>(m->components), seed);
+  }
+  if (const auto* c = std::get_if<ChirpSpec>(&spec)) {
+    return std::make_unique<Chirp>(c->amplitude, c->f0, c->f1, duration);
+  }
+  if (const auto* p = std::get_if<HeldRandomSpec<true>>(&spec)) {
+    return std::make_unique<HeldRandom>(p->amplitude, p->hold, duration, true, seed);
+  }
+  const auto& r = std::get<HeldRandomSpec<false>>(spec);
+  return std::make_unique<HeldRandom>(r.amplitude, r.hold, duration, false, seed);
+}
+
 std::unique_ptr<ExcitationSignal> MakeExcitation(ConfigNode& node, double duration,
                                                  std::uint64_t seed) {
-  const std::string type = node.String("type", std::nullopt, {"multisine", "chirp", "prbs", "random"});
-  const Vec2 amplitude = node.Joint("amplitude", std::nullopt, Range::NonNegative());
-  std::unique_ptr<ExcitationSignal> signal;
-  if (type == "multisine") {
-    const double bandwidth = node.Number("bandwidth", 20.0, Range::Positive());
-    const long components = node.Integer("components", 16, Range::Closed(1, 10000));
-    signal = std::make_unique<Multisine>(amplitude, bandwidth, static_cast<int>(components), seed);
-  } else if (type == "chirp") {
-    const double f0 = node.Number("f0", 0.1, Range::NonNegative());
-    const double f1 = node.Number("f1", 5.0, Range::NonNegative());
-    signal = std::make_unique<Chirp>(amplitude, f0, f1, duration);
-  } else {
-    const double hold = node.Number("hold", 0.05, Range::Positive());
-    signal = std::make_unique<HeldRandom>(amplitude, hold, duration, type == "prbs", seed);
-  }
-  node.Finish();
-  return signal;
+  ExcitationSpec spec;
+  schema::ReadPolymorphic(node, &spec);
+  return MakeExcitation(spec, duration, seed);
 }
 
 ExcitationController::ExcitationController(std::shared_ptr<const ExcitationSignal> signal,

@@ -16,7 +16,7 @@ void FosmcParams::Validate(const std::string& where) const {
                          where << ".kr[" << i << "]: expected a finite value > 0, got " << kr[i]);
   }
   KOOPCTL_THROW_UNLESS(mu > 0 && mu < 1, where << ".mu: expected a value in (0, 1), got " << mu);
-  fractional.Validate();
+  fractional.Validate(where + ".fractional");
 }
 
 bool FosmcParams::SetGain(const std::string& name, int joint, double value, const std::string& where) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "koopctl/core/error.hpp"
+#include "koopctl/core/random.hpp"
 #include "builders.hpp"
 
 namespace koopctl::koopman {
@@ -59,7 +60,7 @@ std::unique_ptr<ConcatenatedDictionary> BuildList(const nlohmann::json& list, co
     DictionaryContext item_context = context;
     item_context.where = context.where + "[" + std::to_string(i) + "]";
     // Each item gets its own seed stream so that adding an item does not change another's k-means.
-    item_context.seed = context.seed + 7919 * i;
+    item_context.seed = SubSeed(context.seed, i);
     items.push_back(MakeDictionary(list[i], item_context));
   }
   return std::make_unique<ConcatenatedDictionary>(static_cast<int>(context.state_names.size()), std::move(items));

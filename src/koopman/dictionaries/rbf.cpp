@@ -2,15 +2,17 @@
 
 #include <cmath>
 #include <limits>
-#include <random>
 
 #include "koopctl/core/error.hpp"
+#include "koopctl/core/random.hpp"
 #include "builders.hpp"
 
 namespace koopctl::koopman {
 namespace {
 
 constexpr long kKMeansMaxSamples = 20000;
+/// SubSeed stream of the k-means subsample (k-means itself draws from the item's seed).
+constexpr std::uint64_t kSubsampleStream = 1;
 
 const char* KernelName(RbfKernel kernel) {
   switch (kernel) {
@@ -59,23 +61,23 @@ void RbfDictionary::DoLift(const double* x, const double*, double* out) const {
 
 MatrixX KMeans(const MatrixX& samples, int k, std::uint64_t seed, int max_iterations) {
   KOOPCTL_DEMAND(k >= 1 && samples.rows() >= k);
-  std::mt19937_64 rng(seed);
+  Rng rng(seed);
   const Eigen::Index n = samples.rows();
   MatrixX centers(k, samples.cols());
   // k-means++ start: each new center drawn with probability proportional to D(x)².
-  centers.row(0) = samples.row(std::uniform_int_distribution<Eigen::Index>(0, n - 1)(rng));
+  centers.row(0) = samples.row(static_cast<Eigen::Index>(rng.Below(static_cast<std::uint64_t>(n))));
   VectorX d2 = (samples.rowwise() - centers.row(0)).rowwise().squaredNorm();
   for (int c = 1; c < k; ++c) {
     const double total = d2.sum();
     Eigen::Index pick = 0;
     if (total > 0) {
-      double target = std::uniform_real_distribution<double>(0, total)(rng), acc = 0;
+      double target = rng.Uniform(0, total), acc = 0;
       for (pick = 0; pick < n - 1; ++pick) {
         acc += d2[pick];
         if (acc >= target) break;
       }
     } else {
-      pick = std::uniform_int_distribution<Eigen::Index>(0, n - 1)(rng);
+      pick = static_cast<Eigen::Index>(rng.Below(static_cast<std::uint64_t>(n)));
     }
     centers.row(c) = samples.row(pick);
     d2 = d2.cwiseMin((samples.rowwise() - centers.row(c)).rowwise().squaredNorm());
@@ -124,10 +126,10 @@ std::unique_ptr<Dictionary> BuildRbf(const nlohmann::json& spec, const Dictionar
     KOOPCTL_THROW_UNLESS(all.rows() >= k, Join(ckey, "kmeans") << ": " << k << " centers from only " << all.rows() << " samples");
     if (all.rows() > kKMeansMaxSamples) {
       // A seeded subsample keeps k-means cheap on 1e5+ snapshots; centers need no more.
-      std::mt19937_64 rng(context.seed ^ 0x9e3779b97f4a7c15ULL);
-      std::uniform_int_distribution<Eigen::Index> pick(0, all.rows() - 1);
+      Rng rng(SubSeed(context.seed, kSubsampleStream));
       MatrixX sub(kKMeansMaxSamples, all.cols());
-      for (long i = 0; i < kKMeansMaxSamples; ++i) sub.row(i) = all.row(pick(rng));
+      for (long i = 0; i < kKMeansMaxSamples; ++i)
+        sub.row(i) = all.row(static_cast<Eigen::Index>(rng.Below(static_cast<std::uint64_t>(all.rows()))));
       all = std::move(sub);
     }
     MatrixX centers = KMeans(all, k, context.seed);

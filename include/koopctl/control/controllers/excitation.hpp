@@ -13,10 +13,12 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "koopctl/control/controller.hpp"
 #include "koopctl/core/config.hpp"
+#include "koopctl/core/schema.hpp"
 #include "koopctl/model/manipulator_plant.hpp"
 
 namespace koopctl::control {
@@ -27,14 +29,61 @@ class ExcitationSignal {
   virtual Vec2 Eval(double t) const = 0;
 };
 
-/// Reads an excitation block ({"type", "amplitude", ...}) for an episode of `duration` seconds;
-/// `seed` seeds its random draws. Finishes the node; errors name the key.
+struct MultisineSpec {
+  static constexpr const char* kType = "multisine";
+  Vec2 amplitude = Vec2::Zero();
+  double bandwidth = 20;
+  long components = 16;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("amplitude", &amplitude, "standard deviation per joint [N·m]")
+                 .In(Range::NonNegative())
+                 .Required());
+    a->Visit(schema::Nvp("bandwidth", &bandwidth, "highest angular frequency [rad/s]").In(Range::Positive()));
+    a->Visit(schema::Nvp("components", &components, "number of sines").In(Range::Closed(1, 10000)));
+  }
+};
+struct ChirpSpec {
+  static constexpr const char* kType = "chirp";
+  Vec2 amplitude = Vec2::Zero();
+  double f0 = 0.1, f1 = 5.0;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("amplitude", &amplitude, "amplitude per joint [N·m]").In(Range::NonNegative()).Required());
+    a->Visit(schema::Nvp("f0", &f0, "start frequency [Hz]").In(Range::NonNegative()));
+    a->Visit(schema::Nvp("f1", &f1, "end frequency [Hz], reached at the end of the episode").In(Range::NonNegative()));
+  }
+};
+/// prbs (binary) and random (uniform) levels, redrawn every `hold` seconds.
+template <bool kBinary>
+struct HeldRandomSpec {
+  static constexpr const char* kType = kBinary ? "prbs" : "random";
+  Vec2 amplitude = Vec2::Zero();
+  double hold = 0.05;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("amplitude", &amplitude, "level bound per joint [N·m]").In(Range::NonNegative()).Required());
+    a->Visit(schema::Nvp("hold", &hold, "time between redraws [s]").In(Range::Positive()));
+  }
+};
+using ExcitationSpec = std::variant<MultisineSpec, ChirpSpec, HeldRandomSpec<true>, HeldRandomSpec<false>>;
+
+/// The signal of `spec` for an episode of `duration` seconds; `seed` seeds its random draws.
+std::unique_ptr<ExcitationSignal> MakeExcitation(const ExcitationSpec& spec, double duration,
+                                                 std::uint64_t seed);
+/// Reads and finishes an excitation block ({"type", "amplitude", ...}); errors name the key.
 std::unique_ptr<ExcitationSignal> MakeExcitation(ConfigNode& node, double duration,
                                                  std::uint64_t seed);
 
 struct StabilizerParams {
   Vec2 kp = Vec2::Zero(), kd = Vec2::Zero();
-  bool gravity_compensation = false;
+  bool gravity_compensation = true;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("kp", &kp, "stiffness toward the set point per joint").In(Range::NonNegative()).Required());
+    a->Visit(schema::Nvp("kd", &kd, "damping per joint").In(Range::NonNegative()).Required());
+    a->Visit(schema::Nvp("gravity_compensation", &gravity_compensation, "add the plant's gravity torque G(q)"));
+  }
 };
 
 class ExcitationController final : public Controller {

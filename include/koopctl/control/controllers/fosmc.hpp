@@ -40,6 +40,17 @@ struct FosmcParams {
   /// Fast by default: over the paper's 5 s run at T = 0.1 ms its trajectory stays within 1e-6 rad
   /// of the exact operators' (tests/control/fosmc_fast_test.cpp) at near-constant cost per step.
   fractional::OperatorOptions fractional{.method = fractional::Method::kFast};
+  /// The law's keys; the "fractional" block (method, tolerance, form) is FractionalSpec
+  /// (control/factory.hpp), whose defaults are these members'.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("alpha", &alpha, "gain α of the fractional derivative term per joint")
+                 .In(Range::NonNegative()));
+    a->Visit(schema::Nvp("beta", &beta, "gain β of the fractional integral term per joint").In(Range::NonNegative()));
+    a->Visit(schema::Nvp("kr", &kr, "reaching gain K_r per joint").In(Range::Positive()));
+    a->Visit(schema::Nvp("mu", &mu, "fractional order μ").In(Range::Open(0, 1)));
+    a->Visit(schema::Nvp("variant", &variant, "sliding law: corrected, shortcut or as printed (paper)"));
+  }
   void Validate(const std::string& where) const;
   /// The gains of the law, as Controller::GainNames().
   static std::vector<std::string> GainNames() { return {"alpha", "beta", "kr", "mu"}; }

@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "koopctl/control/controller.hpp"
+#include "koopctl/core/schema.hpp"
 #include "koopctl/model/manipulator_plant.hpp"
 
 namespace koopctl::control {
@@ -21,6 +22,20 @@ struct PidParams {
   Vec2 kp = Vec2::Constant(40), ki = Vec2::Constant(10), kd = Vec2::Constant(20);
   enum class Output { kTorque, kAcceleration } output = Output::kTorque;
   std::optional<Vec2> integral_limit;  ///< > 0 per joint, or none
+  friend std::span<const schema::Choice<Output>> Choices(Output) {
+    static constexpr schema::Choice<Output> kNames[] = {{Output::kTorque, "torque"},
+                                                        {Output::kAcceleration, "acceleration"}};
+    return kNames;
+  }
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("kp", &kp, "proportional gain per joint").In(Range::NonNegative()));
+    a->Visit(schema::Nvp("ki", &ki, "integral gain per joint").In(Range::NonNegative()));
+    a->Visit(schema::Nvp("kd", &kd, "derivative gain per joint").In(Range::NonNegative()));
+    a->Visit(schema::Nvp("output", &output, "u is a torque, or an acceleration mapped through M(q)"));
+    a->Visit(schema::Nvp("integral_limit", &integral_limit, "anti-windup clamp of the integral per joint; null: none")
+                 .In(Range::Positive()));
+  }
   /// Throws InputError naming the key (prefixed by `where`) and the bad value.
   void Validate(const std::string& where) const;
 };

@@ -1,0 +1,134 @@
+"""`koopctl schema KIND` checked with an independent validator (Debian's python3-jsonschema,
+Draft 2020-12): the committed schemas/ are the generated ones, every shipped input validates, and
+the schema refuses what koopctl refuses (an unknown key, a string for a number, a made-up enum
+value)."""
+
+import copy
+import json
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+
+import jsonschema
+import pytest
+
+BINARY = os.environ["KOOPCTL_BINARY"]
+SOURCE = Path(os.environ["KOOPCTL_SOURCE_DIR"])
+SCHEMAS = SOURCE / "schemas"
+
+# The shipped inputs of each kind (problems/ holds problem files unless listed here).
+NOT_PROBLEMS = {"arm_identify.json": "identify"}
+
+
+def generated(kind):
+    r = subprocess.run([BINARY, "schema", kind], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
+def validator(kind):
+    schema = json.loads(generated(kind))
+    jsonschema.Draft202012Validator.check_schema(schema)
+    return jsonschema.Draft202012Validator(schema)
+
+
+def collect_blocks():
+    """The collect blocks of the shipped problems and of their inline KFOSMC recipes."""
+    out = []
+    for path in shipped("problem"):
+        problem = json.loads(path.read_text())
+        if "collect" in problem:
+            out.append((f"{path.name}: collect", problem["collect"]))
+        for name, block in problem.get("controllers", {}).items():
+            if block.get("type") == "kfosmc" and isinstance(block.get("model"), dict):
+                out.append((f"{path.name}: controllers.{name}.model.collect", block["model"]["collect"]))
+    return out
+
+
+def shipped(kind):
+    if kind == "problem":
+        return [p for p in sorted((SOURCE / "problems").glob("*.json")) if p.name not in NOT_PROBLEMS]
+    if kind == "model":
+        return sorted((SOURCE / "problems/models").glob("*.json"))
+    return [SOURCE / "problems" / name for name, k in NOT_PROBLEMS.items() if k == kind]
+
+
+KINDS = sorted(p.name.removesuffix(".schema.json") for p in SCHEMAS.glob("*.schema.json"))
+
+
+def test_every_kind_is_committed():
+    assert "problem" in KINDS
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_committed_schema_is_the_generated_one(kind):
+    assert (SCHEMAS / f"{kind}.schema.json").read_text() == generated(kind), (
+        f"regenerate: koopctl schema {kind} > schemas/{kind}.schema.json")
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_shipped_files_validate(kind):
+    inputs = collect_blocks() if kind == "collect" else [(p.name, json.loads(p.read_text())) for p in shipped(kind)]
+    assert inputs, kind
+    v = validator(kind)
+    for name, value in inputs:
+        errors = [e.message for e in v.iter_errors(value)]
+        assert not errors, f"{name}: {errors[:3]}"
+
+
+def paper():
+    return json.loads((SOURCE / "problems/paper_2dof.json").read_text())
+
+
+def refused_by_koopctl(problem):
+    with tempfile.TemporaryDirectory(prefix="koopctl_schema_") as d:
+        path = Path(d) / "p.json"
+        path.write_text(json.dumps(problem))
+        r = subprocess.run([BINARY, "simulate", path, "--controllers", "pid", "--out", Path(d) / "out"],
+                           capture_output=True, text=True)
+        return r.returncode == 2 and not (Path(d) / "out").exists(), r.stderr
+
+
+def mutated(edit):
+    p = copy.deepcopy(paper())
+    p["simulation"]["t_final"] = 0.01  # koopctl runs it when the schema accepts it: keep it short
+    edit(p)
+    return p
+
+
+BAD = {
+    "unknown_key": lambda p: p["plant"].update({"mass1": 1}),
+    "string_for_number": lambda p: p["controllers"]["pid"].update({"kp": "40"}),
+    "unknown_enum_value": lambda p: p["simulation"].update({"integrator": "rk5"}),
+    # in a controller that is not run: every block is read, not only the selected ones
+    "nested_unknown_key": lambda p: p["controllers"]["fosmc"]["fractional"].update({"methd": "fast"}),
+    "out_of_range": lambda p: p["plant"].update({"m1": -1}),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_schema_refuses_what_koopctl_refuses(case):
+    v = validator("problem")
+    good = mutated(lambda p: None)
+    assert not list(v.iter_errors(good))
+    bad = mutated(BAD[case])
+    assert list(v.iter_errors(bad)), f"the schema accepts {case}"
+    refused, stderr = refused_by_koopctl(bad)
+    assert refused, stderr
+
+
+def test_dollar_schema_key_is_accepted():
+    p = mutated(lambda p: p.update({"$schema": "../schemas/problem.schema.json"}))
+    assert not list(validator("problem").iter_errors(p))
+    with tempfile.TemporaryDirectory(prefix="koopctl_schema_") as d:
+        path = Path(d) / "p.json"
+        path.write_text(json.dumps(p))
+        r = subprocess.run([BINARY, "simulate", path, "--controllers", "pid", "--out", Path(d) / "out"],
+                           capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+
+
+def test_unknown_kind_is_refused():
+    r = subprocess.run([BINARY, "schema", "problme"], capture_output=True, text=True)
+    assert r.returncode == 2 and "did you mean \"problem\"" in r.stderr, r.stderr
