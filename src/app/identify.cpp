@@ -65,6 +65,15 @@ koopman::TimeOptions ModelTimeOptions(const koopman::KoopmanModel& model) {
   return time;
 }
 
+void RequireModelStep(const koopman::Trajectories& data, const koopman::KoopmanModel& model,
+                      const std::string& model_source) {
+  const double tolerance = ModelTimeOptions(model).tolerance;
+  KOOPCTL_THROW_UNLESS(std::abs(data.dt - model.dt()) <= tolerance * model.dt(),
+                       data.source << ": t: mean step " << FormatDouble(data.dt) << " s differs from the model's dt "
+                                   << FormatDouble(model.dt()) << " s (" << model_source
+                                   << ") by more than time.tolerance " << tolerance);
+}
+
 Json Identify(const IdentifyArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::filesystem::path> inputs = args.data;
@@ -121,10 +130,7 @@ Json Validate(const ValidateArgs& args) {
   const auto model = koopman::KoopmanModel::FromJson(model_json, args.model.string());
   const koopman::TimeOptions time = ModelTimeOptions(model);
   const koopman::Trajectories data = io::ReadTrajectories(args.data, model.state_names(), model.input_names(), time);
-  KOOPCTL_THROW_UNLESS(std::abs(data.dt - model.dt()) <= time.tolerance * model.dt(),
-                       data.source << ": t: mean step " << FormatDouble(data.dt) << " s differs from the model's dt "
-                                   << FormatDouble(model.dt()) << " s (" << args.model.string()
-                                   << ") by more than time.tolerance " << time.tolerance);
+  RequireModelStep(data, model, args.model.string());
   std::string predictions;
   koopman::PredictionSink sink;
   if (!args.predictions.empty()) {

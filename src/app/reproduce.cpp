@@ -45,6 +45,15 @@ void RequireControllers(const fs::path& file, const std::vector<std::string>& na
   }
 }
 
+void RequireTuning(const fs::path& file, const std::vector<std::string>& names) {
+  const Json json = ReadJsonFile(file);
+  for (const auto& name : names) {
+    KOOPCTL_THROW_UNLESS(json.contains("tuning") && json["tuning"].is_object() && json["tuning"].contains(name),
+                         file.string() << ": tuning." << name << ": missing; the tuning study tunes pid, fosmc "
+                                                                 "and kfosmc by their tuning blocks");
+  }
+}
+
 // Step 1: reads and validates every input file (InputError, exit 2; nothing is written).
 Inputs CheckInputs(const ReproduceArgs& args) {
   Inputs in{args.problem, args.out, Beside(args.problem, args.mismatch, "payload_mismatch.json"),
@@ -54,6 +63,7 @@ Inputs CheckInputs(const ReproduceArgs& args) {
                        in.out.string() << ": --out exists and is not a folder");
   io::GuardOutputs({in.problem, in.mismatch, in.collect, in.identify}, {in.out});
   RequireControllers(in.problem, kPaperControllers);
+  RequireTuning(in.problem, kTunedControllers);
   io::LoadOptions load;
   load.only = {"pid", "fosmc", "kfosmc_model_space"};  // kfosmc's inline recipe is checked as it runs, below
   const io::Problem paper = io::LoadProblem(in.problem, {}, load);
@@ -112,7 +122,7 @@ double MaxSurface(const Json& run) {
   return std::max(m["max_abs_surface"][0].get<double>(), m["max_abs_surface"][1].get<double>());
 }
 
-// Step 9: the claims, from the numbers.
+// Step 10: the claims, from the numbers.
 std::vector<Claim> ComputeClaims(const Inputs& in, const Reproduction& s) {
   const Json& runs = s.report["runs"];
   const auto numbers = [&](const std::string& name) { return RunNumbers::From(FindRun(runs, name)); };
@@ -129,7 +139,7 @@ std::vector<Claim> ComputeClaims(const Inputs& in, const Reproduction& s) {
                        MaxSurface(FindRun(laws, "fosmc_paper_law")))};
 }
 
-// Step 10: the figures, from the files committed in step 9 (figures/, with one figures.md).
+// Step 11: the figures, from the files committed in step 9 (figures/, with one figures.md).
 Json DrawFigures(const Inputs& in) {
   const fs::path dir = in.out / "figures";
   std::vector<std::string> paper;
@@ -147,7 +157,8 @@ Json DrawFigures(const Inputs& in) {
   add(RenderFigures(dir, {EnergyFigure("../energy.csv"),
                           EigenvalueFigure("../identification/eigenvalues_dmd.csv",
                                            "../identification/eigenvalues_edmdc.csv"),
-                          PredictionFigure("../identification/prediction.csv")}));
+                          PredictionFigure("../identification/prediction.csv"),
+                          ConvergenceFigure("../tuning/convergence.csv", kTunedControllers)}));
   return all;
 }
 
@@ -178,12 +189,12 @@ Json Reproduce(const ReproduceArgs& args) {
   data.Add(in.out / "energy.csv", r.energy.csv);
   r.identification = StudyIdentification(in.collect, in.identify, in.out / "identification", data);  // 7.
   r.mismatch = SimulateInto({in.mismatch, {}, {}, in.out / "mismatch", nullptr}, data);               // 8.
-  // A tuning section (issue 7) belongs here: it measures, stages its files, and adds its claims.
-  r.claims = ComputeClaims(in, r);  // 9.
+  r.tuning = StudyTuning(in.problem, args.tuning_budget, in.out / "tuning", data);                    // 9.
+  r.claims = ComputeClaims(in, r);  // 10.
   data.Commit();
-  r.figures = DrawFigures(in);  // 10.
+  r.figures = DrawFigures(in);  // 11.
 
-  const Json out = ReproductionJson(r);  // 11. the summary, written last
+  const Json out = ReproductionJson(r);  // 12. the summary, written last
   const std::string md = ClaimsMarkdown(r);
   io::OutputSet summary;
   summary.AddJson(in.out / "reproduction.json", out);

@@ -76,4 +76,24 @@ GnuplotFigure PredictionFigure(const std::string& csv) {
           "(0.1 s, the study's longest horizon); y range fitted to the truth."};
 }
 
+GnuplotFigure ConvergenceFigure(const std::string& csv, const std::vector<std::string>& controllers) {
+  // Colour, dash and point differ per curve: two controllers may converge to the same costs.
+  static const char* kStyles[] = {"lc rgb '#0072B2' dt 1 pt 7", "lc rgb '#D55E00' dt 2 pt 5", "lc rgb '#009E73' dt 4 pt 9",
+                                  "lc rgb '#CC79A7' dt 3 pt 11"};
+  std::ostringstream s;
+  s << Header("tuning_convergence", "Tuning on the paper's problem under a 50 N·m limit: best feasible cost",
+              "evaluation", "best feasible cost / cost of the paper's gains")
+    << "set logscale y\n";
+  for (size_t i = 0; i < controllers.size(); ++i) {
+    s << (i == 0 ? "plot " : ", \\\n     ") << GnuplotQuote(csv) << " using 'evaluation':" << GnuplotQuote(controllers[i])
+      << " with linespoints lw 2 ps 1.2 " << kStyles[i % 4] << " title " << GnuplotQuote(controllers[i]);
+  }
+  s << "\n";
+  return {"tuning_convergence", s.str(),
+          "The tuning study (tuning/): after each evaluation, the best cost found so far among points that meet "
+          "the constraint (saturation_time <= 0.02 s per joint under the tuning-only 50 N·m limit), over the cost "
+          "of the paper's gains, for each controller; log scale, 1 = no improvement. A gap before a curve starts: "
+          "no feasible point yet."};
+}
+
 }  // namespace koopctl::app

@@ -105,6 +105,34 @@ void IdentificationTable(std::ostringstream& md, const Json& study) {
   }
 }
 
+// Gains as "label value" pairs.
+std::string Gains(const Json& labels, const Json& values) {
+  std::string out;
+  for (size_t i = 0; i < labels.size(); ++i) {
+    out += (i ? ", " : "") + labels[i].get<std::string>() + " " + G(values[i].get<double>());
+  }
+  return out;
+}
+
+void TuningTable(std::ostringstream& md, const Json& study) {
+  md << "| controller | evaluations | paper gains | cost | tuned gains | cost | tuned / paper | tuned run: saturation "
+        "time 1, 2 [s] | tuned run: peak applied / commanded \\|τ\\| 1, 2 [N·m] | feasible: paper, tuned |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& [name, c] : study["controllers"].items()) {
+    const Json &paper = c["paper"], &tuned = c["tuned"];
+    md << "| " << name << " | " << c["evaluations"].get<long>() << " | " << Gains(c["parameters"], paper["values"])
+       << " | " << G(paper["cost"].get<double>(), "%.4g") << " | " << Gains(c["parameters"], tuned["values"]) << " | "
+       << G(tuned["cost"].get<double>(), "%.4g") << " | " << F(c["tuned_over_paper"].get<double>(), 2) << "× | "
+       << G(tuned["saturation_time"][0].get<double>(), "%.2g") << ", "
+       << G(tuned["saturation_time"][1].get<double>(), "%.2g") << " | " << G(tuned["max_abs_torque"][0].get<double>())
+       << ", " << G(tuned["max_abs_torque"][1].get<double>()) << " / "
+       << G(tuned["max_abs_commanded_torque"][0].get<double>()) << ", "
+       << G(tuned["max_abs_commanded_torque"][1].get<double>()) << " | "
+       << (paper["feasible"].get<bool>() ? "yes" : "no") << ", " << (tuned["feasible"].get<bool>() ? "yes" : "no")
+       << " |\n";
+  }
+}
+
 }  // namespace
 
 Json ReproductionJson(const Reproduction& r) {
@@ -121,6 +149,7 @@ Json ReproductionJson(const Reproduction& r) {
   out["identification"] = r.identification;
   out["mismatch"] = {{"problem", r.mismatch["problem"].value("name", "")}, {"report", "mismatch/report.json"},
                      {"runs", r.mismatch["runs"]}};
+  out["tuning"] = r.tuning;
   out["figures"] = r.figures;
   return out;
 }
@@ -166,7 +195,15 @@ std::string ClaimsMarkdown(const Reproduction& r) {
   md << "<!-- end:identification -->\n\n## Model mismatch (`" << r.mismatch["problem"].value("name", "")
      << "`)\n\n" << r.mismatch["problem"].value("description", "") << "\n\n<!-- begin:mismatch -->\n";
   RunsTable(md, Rows(r.mismatch["runs"]));
-  md << "<!-- end:mismatch -->\n\nFigures: `figures/`, listed with captions in `figures/figures.md`.\n";
+  md << "<!-- end:mismatch -->\n\n## Tuned gains (`koopctl tune`, tuning/)\n\n"
+     << "Each controller tuned by the problem's tuning block: cost `" << r.tuning["cost"].dump() << "`"
+     << " over the 20 s run, under an actuator limit of 50 N·m set for tuning only, with the constraint "
+        "saturation_time <= 0.02 s per joint (an NLopt inequality over the run), COBYLA from the paper's gains, "
+     << r.tuning["budget"].get<long>() << " evaluations, seed " << r.tuning["seed"].get<std::uint64_t>()
+     << ". Both points are simulated under the limit; `tuning/<controller>/tuned_problem.json` repeats the tuned "
+        "run with `koopctl simulate`. Figure: `figures/tuning_convergence.png`.\n\n<!-- begin:tuning -->\n";
+  TuningTable(md, r.tuning);
+  md << "<!-- end:tuning -->\n\nFigures: `figures/`, listed with captions in `figures/figures.md`.\n";
   return md.str();
 }
 

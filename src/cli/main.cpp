@@ -87,6 +87,9 @@ int main(int argc, char** argv) {
   auto* rep = app.add_subcommand("reproduce", "The seed paper's study: runs, variants, and a table of its claims");
   rep->add_option("--problem", reproduce.problem, "The paper's problem file")->capture_default_str();
   rep->add_option("--out", reproduce.out, "Output folder")->capture_default_str();
+  rep->add_option("--tuning-budget", reproduce.tuning_budget, "Evaluations per controller in the tuning study")
+      ->check(CLI::Range(1L, 100000000L))
+      ->capture_default_str();
   koopctl::app::PlotArgs plot;
   auto* plt = app.add_subcommand("plot", "Draw the paper's figures (gnuplot) from a simulate report");
   plt->add_option("report", plot.report, "Report file (report.json)")->required();

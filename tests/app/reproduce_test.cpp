@@ -47,14 +47,56 @@ std::string Status(const fs::path& dir, double period) {
   return ReadJson(dir / "report.json")["runs"][0]["status"].get<std::string>();
 }
 
+// The tuning study's summary agrees with the tune.json, report.json and convergence.csv it wrote.
+void ExpectTuningStudy(const fs::path& dir, const Json& study, long budget) {
+  ASSERT_EQ(study["controllers"].size(), 3u);
+  const std::string csv = ReadText(dir / "tuning" / "convergence.csv");
+  ASSERT_EQ(csv.substr(0, csv.find('\n')), "evaluation,pid,fosmc,kfosmc");
+  std::string last_row = csv.substr(0, csv.size() - 1);
+  last_row = last_row.substr(last_row.rfind('\n') + 1);
+  size_t column = 0;
+  for (const auto& [name, c] : study["controllers"].items()) {
+    ++column;
+    const Json tune = ReadJson(dir / "tuning" / name / "tune.json");
+    EXPECT_FALSE(tune.contains("timing")) << name << ": wall times would change the bytes";
+    EXPECT_LE(tune["evaluations"].get<long>(), budget) << name;
+    EXPECT_EQ(c["tuned"]["cost"], tune["best"]["cost"]) << name;
+    EXPECT_EQ(c["paper"]["cost"], tune["initial"]["cost"]) << name;
+    // The tuned point meets the constraint (<= 0.02 s of clipping per joint) and is no worse
+    // than the paper's gains when those are feasible too (the best feasible point is kept).
+    EXPECT_TRUE(c["tuned"]["feasible"].get<bool>()) << name;
+    for (int j = 0; j < 2; ++j) EXPECT_LE(c["tuned"]["saturation_time"][j].get<double>(), 0.02) << name;
+    if (c["paper"]["feasible"].get<bool>()) EXPECT_LE(c["tuned_over_paper"].get<double>(), 1.0) << name;
+    // The nominal tuned run tune wrote has the same clipping as the summary reports.
+    const Json report = ReadJson(dir / "tuning" / name / "report.json");
+    EXPECT_EQ(report["runs"][0]["metrics"]["saturation_time"], c["tuned"]["saturation_time"]) << name;
+    // The convergence curve ends at the tuned cost over the paper's, computed independently from
+    // the history (the last row holds each controller's final best).
+    std::string cell = last_row;
+    for (size_t k = 0; k < column; ++k) cell = cell.substr(cell.find(',') + 1);
+    cell = cell.substr(0, cell.find(','));
+    ASSERT_FALSE(cell.empty()) << name;
+    EXPECT_DOUBLE_EQ(std::stod(cell), c["tuned_over_paper"].get<double>()) << name;
+  }
+  EXPECT_EQ(study["controllers"]["kfosmc"]["identifications"], 1);
+  // Issue 7 must-show 1's thresholds (tuned cost <= 0.7x the paper gains' for pid, <= 0.8x for
+  // fosmc), met already at 8 evaluations (measured 0.28x and 0.53x; 0.27x and 0.48x at the
+  // problem's budgets of 100 and 80, README).
+  EXPECT_LE(study["controllers"]["pid"]["tuned_over_paper"].get<double>(), 0.7);
+  EXPECT_LE(study["controllers"]["fosmc"]["tuned_over_paper"].get<double>(), 0.8);
+}
+
 TEST(ReproduceTest, PaperStudyIsComputedConsistentAndRepeatable) {
+  const long kBudget = 8;  // the tuning study's budget per controller: enough to move, small to run
   const fs::path a = ScratchDir("reproduce_a"), b = ScratchDir("reproduce_b");
   for (const fs::path& dir : {a, b}) {
-    const auto r = RunCli("reproduce --problem " + kPaper + " --out " + dir.string() + " > /dev/null");
+    const auto r = RunCli("reproduce --problem " + kPaper + " --out " + dir.string() + " --tuning-budget " +
+                          std::to_string(kBudget) + " > /dev/null");
     ASSERT_EQ(r.status, 0) << r.err;
   }
   // Must-show 5: the same inputs give the same bytes.
-  for (const char* file : {"report.json", "reproduction.json", "claims.md", "laws/report.json"}) {
+  for (const char* file : {"report.json", "reproduction.json", "claims.md", "laws/report.json", "tuning/pid/tune.json",
+                           "tuning/kfosmc/tune.json", "tuning/convergence.csv"}) {
     EXPECT_EQ(ReadText(a / file), ReadText(b / file)) << file;
   }
   const Json rep = ReadJson(a / "reproduction.json");
@@ -135,13 +177,18 @@ TEST(ReproduceTest, PaperStudyIsComputedConsistentAndRepeatable) {
   }
   // The mismatch experiment's runs are in the reproduction.
   EXPECT_EQ(rep["mismatch"]["runs"].size(), 2u);
+
+  // Issue 7 item 10: the tuning study, as `koopctl tune` writes it, and its convergence curve.
+  ExpectTuningStudy(a, rep["tuning"], kBudget);
+  EXPECT_TRUE(fs::is_regular_file(a / "figures" / "tuning_convergence.png"));
 }
 
 TEST(ReproduceTest, PidGainsThatGiveHalfARadianMakeTheClaimHold) {
   // Must-show 2: with kp = [90, 90] e1(4 s) is about 0.50, and pid_error_4s holds.
   const fs::path problem = ProblemsCopy("reproduce_kp90", "/controllers/pid/kp", Json::array({90, 90}));
   const fs::path out = problem.parent_path().parent_path() / "out";
-  const auto r = RunCli("reproduce --problem " + problem.string() + " --out " + out.string() + " > /dev/null");
+  const auto r = RunCli("reproduce --problem " + problem.string() + " --out " + out.string() +
+                        " --tuning-budget 1 > /dev/null");
   ASSERT_EQ(r.status, 0) << r.err;
   const Json rep = ReadJson(out / "reproduction.json");
   const Json& claim = ClaimById(rep, "pid_error_4s");
@@ -159,6 +206,10 @@ TEST(ReproduceTest, AProblemWithoutThePapersControllersWritesNothing) {
   const fs::path bad_key = ProblemsCopy("reproduce_bad_key", "/controllers/fosmc/alpha", -1);
   const auto r2 = RunCli("reproduce --problem " + bad_key.string() + " --out " + out.string());
   testing::ExpectBadInput(r2, "controllers.fosmc.alpha", out);
+  // The tuning study needs the tuning blocks; that too is known before anything runs.
+  const fs::path no_tuning = ProblemsCopy("reproduce_no_tuning", "/tuning", Json{{"pid", Json::object()}});
+  const auto r3 = RunCli("reproduce --problem " + no_tuning.string() + " --out " + out.string());
+  testing::ExpectBadInput(r3, "tuning.fosmc: missing", out);
 }
 
 }  // namespace

@@ -87,6 +87,10 @@ def test_predict_is_the_rollout_validate_scores(arm_data):
     results = koopctl.validate(model, str(arm_data / "test.csv"), [1, horizon])["per_horizon"]
     assert [r["horizon"] for r in results] == [1, horizon]
     assert results[1]["rmse"] == reference["rmse"]
+    # Data at twice the model's step would be scored against the wrong times: refused, as the CLI does.
+    halved = {name: frame[name].to_numpy()[::2] for name in frame.columns}
+    with pytest.raises(koopctl.InputError, match="differs from the model's dt"):
+        koopctl.validate(model, halved, [1])
 
 
 def test_simulate_returns_the_cli_report(tmp_path):

@@ -14,13 +14,16 @@
 //  6. The free arm's energy drift with each Coriolis term: DIR/energy.csv.
 //  7. The identification study (reproduce_steps.hpp): DIR/identification/.
 //  8. The mismatch experiment (payload_mismatch.json): DIR/mismatch/.
-//  9. The claims (claims.hpp), each with criterion, measured values and a computed verdict.
-// 10. Figures: DIR/figures (the paper's Figs. 3-6 without the free arm, the three laws' sliding
-//     surfaces, mismatch tracking, energy, Koopman eigenvalues, a held-out prediction), indexed in
-//     DIR/figures/figures.md.
-// 11. DIR/reproduction.json and DIR/claims.md (also printed to stdout).
-// Steps 2-8 compute in memory; their files are written together after step 9. The same inputs
-// give the same bytes (no timings are written).
+//  9. The tuning study (reproduce_steps.hpp): pid, fosmc and kfosmc tuned by the problem's
+//     tuning blocks (50 N·m limit, saturation constraint), --tuning-budget evaluations each and a
+//     fixed seed: DIR/tuning/. The problem must have tuning.pid, tuning.fosmc and tuning.kfosmc.
+// 10. The claims (claims.hpp), each with criterion, measured values and a computed verdict.
+// 11. Figures: DIR/figures (the paper's Figs. 3-6 without the free arm, the three laws' sliding
+//     surfaces, mismatch tracking, energy, Koopman eigenvalues, a held-out prediction, the tuning
+//     study's convergence), indexed in DIR/figures/figures.md.
+// 12. DIR/reproduction.json and DIR/claims.md (also printed to stdout).
+// Steps 2-9 compute in memory; their files are written together after step 9. The same inputs
+// give the same bytes, at any thread count (no timings are written).
 
 #include <filesystem>
 
@@ -28,11 +31,15 @@
 
 namespace koopctl::app {
 
+inline constexpr long kDefaultTuningBudget = 40;
+
 struct ReproduceArgs {
   std::filesystem::path problem = "problems/paper_2dof.json";
   std::filesystem::path out = "results/paper";
   /// Empty: the file of that name beside `problem`.
   std::filesystem::path mismatch, collect, identify;
+  /// Evaluations per controller in the tuning study (step 9).
+  long tuning_budget = kDefaultTuningBudget;
 };
 
 /// Returns the reproduction JSON (also written to out/reproduction.json).

@@ -3,6 +3,7 @@
 // relative to the figures folder), rendered by RenderFigures (plot.hpp).
 
 #include <string>
+#include <vector>
 
 #include "koopctl/app/plot.hpp"
 
@@ -14,5 +15,8 @@ GnuplotFigure EnergyFigure(const std::string& csv);
 GnuplotFigure EigenvalueFigure(const std::string& dmd_csv, const std::string& edmdc_csv);
 /// prediction_dq1.png: held-out dq1 against both rollouts (CSV t, dq1, dq1_dmd, dq1_edmdc).
 GnuplotFigure PredictionFigure(const std::string& csv);
+/// tuning_convergence.png: the tuning study's best feasible cost ratio per evaluation (CSV
+/// evaluation, then one column per controller).
+GnuplotFigure ConvergenceFigure(const std::string& csv, const std::vector<std::string>& controllers);
 
 }  // namespace koopctl::app

@@ -3,6 +3,7 @@
 // in memory and stages its files in an io::OutputSet (nothing is written until the caller commits).
 // Exposed for tests (tests/app/reproduce_test.cpp).
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -54,6 +55,20 @@ Json StudyIdentification(const std::filesystem::path& collect_problem, const std
 inline const std::vector<int> kStudyHorizons{1, 10, 50};
 inline constexpr int kPredictionHorizon = 50;
 
+/// The tuning study: pid, fosmc and kfosmc of the paper's problem tuned as `koopctl tune` tunes
+/// them (app::RunTuning: the problem's tuning blocks, with their tuning-only 50 N·m limit and
+/// saturation constraint), with `budget` evaluations each and seed kTuningSeed. Stages under `dir`
+/// what tune writes for each controller in `dir`/<controller>/ (tune.json without its wall times,
+/// so that the bytes repeat) and convergence.csv: evaluation, then per controller the best
+/// feasible cost so far over the paper gains' cost (empty before the first feasible point; the
+/// last value holds after a run ends). Returns the summary: per controller the paper and tuned
+/// points (values, cost, feasible, saturation time, applied and commanded peak torque).
+Json StudyTuning(const std::filesystem::path& problem, long budget, const std::filesystem::path& dir,
+                 io::OutputSet& out);
+
+inline const std::vector<std::string> kTunedControllers{"pid", "fosmc", "kfosmc"};
+inline constexpr std::uint64_t kTuningSeed = 1;
+
 /// Everything `reproduce` measured, held in memory until the summary is written.
 struct Reproduction {
   std::filesystem::path problem;
@@ -65,6 +80,7 @@ struct Reproduction {
   EnergyStudy energy;
   Json identification;  ///< StudyIdentification's summary
   Json mismatch;        ///< the mismatch problem's report (mismatch/report.json)
+  Json tuning;          ///< StudyTuning's summary
   std::vector<Claim> claims;
   Json figures;  ///< [{name, png, script, caption}]
 };
