@@ -140,7 +140,11 @@ std::vector<Claim> ComputeClaims(const Inputs& in, const Reproduction& s) {
 }
 
 // Step 11: the figures, from the files committed in step 9 (figures/, with one figures.md).
-Json DrawFigures(const Inputs& in) {
+Json DrawFigures(const Inputs& in, const Json& tuning) {
+  std::vector<std::string> feasible, never_feasible;  // the tuned point is the best feasible one, if any
+  for (const auto& name : kTunedControllers) {
+    (tuning["controllers"][name]["tuned"]["feasible"].get<bool>() ? feasible : never_feasible).push_back(name);
+  }
   const fs::path dir = in.out / "figures";
   std::vector<std::string> paper;
   for (const char* kind : {"tracking_q", "error_q", "velocity_dq", "torque_tau"}) {
@@ -158,7 +162,7 @@ Json DrawFigures(const Inputs& in) {
                           EigenvalueFigure("../identification/eigenvalues_dmd.csv",
                                            "../identification/eigenvalues_edmdc.csv"),
                           PredictionFigure("../identification/prediction.csv"),
-                          ConvergenceFigure("../tuning/convergence.csv", kTunedControllers)}));
+                          ConvergenceFigure("../tuning/convergence.csv", feasible, never_feasible)}));
   return all;
 }
 
@@ -192,7 +196,7 @@ Json Reproduce(const ReproduceArgs& args) {
   r.tuning = StudyTuning(in.problem, args.tuning_budget, in.out / "tuning", data);                    // 9.
   r.claims = ComputeClaims(in, r);  // 10.
   data.Commit();
-  r.figures = DrawFigures(in);  // 11.
+  r.figures = DrawFigures(in, r.tuning);  // 11.
 
   const Json out = ReproductionJson(r);  // 12. the summary, written last
   const std::string md = ClaimsMarkdown(r);

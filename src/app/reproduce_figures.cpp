@@ -76,24 +76,30 @@ GnuplotFigure PredictionFigure(const std::string& csv) {
           "(0.1 s, the study's longest horizon); y range fitted to the truth."};
 }
 
-GnuplotFigure ConvergenceFigure(const std::string& csv, const std::vector<std::string>& controllers) {
+GnuplotFigure ConvergenceFigure(const std::string& csv, const std::vector<std::string>& controllers,
+                                const std::vector<std::string>& never_feasible) {
   // Colour, dash and point differ per curve: two controllers may converge to the same costs.
   static const char* kStyles[] = {"lc rgb '#0072B2' dt 1 pt 7", "lc rgb '#D55E00' dt 2 pt 5", "lc rgb '#009E73' dt 4 pt 9",
                                   "lc rgb '#CC79A7' dt 3 pt 11"};
   std::ostringstream s;
   s << Header("tuning_convergence", "Tuning on the paper's problem under a 50 N·m limit: best feasible cost",
               "evaluation", "best feasible cost / cost of the paper's gains")
-    << "set logscale y\n";
+    << "set logscale y\nset xrange [0:*]\n"
+    // The line at 1 is the paper's gains; it also keeps the plot drawable when no curve has a point.
+    << "plot 1 with lines lw 1.5 dt 3 lc rgb 'black' title \"paper gains' cost\"";
   for (size_t i = 0; i < controllers.size(); ++i) {
-    s << (i == 0 ? "plot " : ", \\\n     ") << GnuplotQuote(csv) << " using 'evaluation':" << GnuplotQuote(controllers[i])
+    s << ", \\\n     " << GnuplotQuote(csv) << " using 'evaluation':" << GnuplotQuote(controllers[i])
       << " with linespoints lw 2 ps 1.2 " << kStyles[i % 4] << " title " << GnuplotQuote(controllers[i]);
   }
   s << "\n";
+  std::string missing;
+  for (const auto& name : never_feasible) missing += (missing.empty() ? "" : ", ") + name;
   return {"tuning_convergence", s.str(),
           "The tuning study (tuning/): after each evaluation, the best cost found so far among points that meet "
           "the constraint (saturation_time <= 0.02 s per joint under the tuning-only 50 N·m limit), over the cost "
-          "of the paper's gains, for each controller; log scale, 1 = no improvement. A gap before a curve starts: "
-          "no feasible point yet."};
+          "of the paper's gains, for each controller; log scale, 1 = no improvement (dotted). A gap before a "
+          "curve starts: no feasible point yet." +
+              (missing.empty() ? std::string() : " No feasible point at all, not drawn: " + missing + ".")};
 }
 
 }  // namespace koopctl::app

@@ -16,7 +16,9 @@ GnuplotFigure EigenvalueFigure(const std::string& dmd_csv, const std::string& ed
 /// prediction_dq1.png: held-out dq1 against both rollouts (CSV t, dq1, dq1_dmd, dq1_edmdc).
 GnuplotFigure PredictionFigure(const std::string& csv);
 /// tuning_convergence.png: the tuning study's best feasible cost ratio per evaluation (CSV
-/// evaluation, then one column per controller).
-GnuplotFigure ConvergenceFigure(const std::string& csv, const std::vector<std::string>& controllers);
+/// evaluation, then one column per controller) for `controllers`; those in `never_feasible` (an
+/// empty column) are named in the caption instead.
+GnuplotFigure ConvergenceFigure(const std::string& csv, const std::vector<std::string>& controllers,
+                                const std::vector<std::string>& never_feasible);
 
 }  // namespace koopctl::app

@@ -11,6 +11,8 @@ set ylabel 'best feasible cost / cost of the paper''s gains'
 set grid
 set key below center horizontal Left reverse spacing 1.1 width 2
 set logscale y
-plot '../tuning/convergence.csv' using 'evaluation':'pid' with linespoints lw 2 ps 1.2 lc rgb '#0072B2' dt 1 pt 7 title 'pid', \
+set xrange [0:*]
+plot 1 with lines lw 1.5 dt 3 lc rgb 'black' title "paper gains' cost", \
+     '../tuning/convergence.csv' using 'evaluation':'pid' with linespoints lw 2 ps 1.2 lc rgb '#0072B2' dt 1 pt 7 title 'pid', \
      '../tuning/convergence.csv' using 'evaluation':'fosmc' with linespoints lw 2 ps 1.2 lc rgb '#D55E00' dt 2 pt 5 title 'fosmc', \
      '../tuning/convergence.csv' using 'evaluation':'kfosmc' with linespoints lw 2 ps 1.2 lc rgb '#009E73' dt 4 pt 9 title 'kfosmc'
