@@ -12,6 +12,7 @@
 #include "fit.hpp"
 #include "json_util.hpp"
 #include "koopctl/core/error.hpp"
+#include "koopctl/core/resources.hpp"
 #include "koopctl/koopman/dictionaries/concatenation.hpp"
 
 namespace koopctl::koopman {
@@ -153,7 +154,11 @@ Lifts Prepare(const Trajectories& data, const IdentifyConfig& config) {
   KOOPCTL_THROW_UNLESS(config.method == Method::kEdmdc || l.input_lift->size() == 0,
                        src << ": dictionary: input_product needs method edmdc, got " << ToString(config.method));
   l.regressors = l.lift->size() + static_cast<int>(l.input_names.size()) + l.input_lift->size();
-  const double gib = 8.0 * static_cast<double>(data.samples()) * l.regressors * MemoryFactor(config) / (1ULL << 30);
+  const double bytes = 8.0 * static_cast<double>(data.samples()) * l.regressors * MemoryFactor(config);
+  const double gib = bytes / (1ULL << 30);
+  // The process-wide budget (core/resources.hpp) first, then the config's own cap.
+  CheckMemory(bytes, src + ": dictionary",
+              std::to_string(l.regressors) + " regressors x " + std::to_string(data.samples()) + " samples");
   KOOPCTL_THROW_UNLESS(gib <= config.max_memory_gib,
                        src << ": dictionary: " << l.regressors << " regressors x " << data.samples()
                            << " samples would need about " << gib << " GiB, above max_memory_gib = "

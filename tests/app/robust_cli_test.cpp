@@ -84,6 +84,22 @@ TEST_F(MemoryLimit, CollectStatesItsEstimateBeforeRunning) {
                  "arm_collect.json: collect: 40 episodes x 1000 samples would need about", out);
 }
 
+TEST(RobustCliTest, IdentifyStatesItsSnapshotEstimateBeforeFitting) {
+  // The recommended lift has 153 regressors: its snapshot matrices over two collected episodes
+  // exceed 1 MiB, which the config's own max_memory_gib (8 GiB) would let through.
+  const fs::path dir = ScratchDir("memory_identify");
+  const auto collected = RunCli("collect " + SourcePath("problems/arm_collect.json") +
+                                " --set collect.episodes=2 --out " + (dir / "d.csv").string());
+  ASSERT_EQ(collected.status, 0) << collected.err;
+  ::setenv("KOOPCTL_MEMORY_LIMIT", "1M", 1);
+  const fs::path out = dir / "model.json";
+  const auto r = RunCli("identify " + (dir / "d.csv").string() + " --config " +
+                        SourcePath("problems/arm_identify.json") + " --out " + out.string());
+  ::unsetenv("KOOPCTL_MEMORY_LIMIT");
+  ExpectBadInput(r, "arm_identify.json: dictionary: 153 regressors x 2000 samples would need about", out);
+  EXPECT_NE(r.err.find("more than the memory budget of 1 MiB (KOOPCTL_MEMORY_LIMIT=1M)"), std::string::npos) << r.err;
+}
+
 TEST(RobustCliTest, AnInlineRecipeCollectsWithTheProblemsIntegrator) {
   // The recipe's data must be exactly what `koopctl collect` gives for the same plant, collect
   // block and simulation block; it used to be collected with default simulation options (RK4).
