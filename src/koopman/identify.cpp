@@ -156,13 +156,13 @@ Lifts Prepare(const Trajectories& data, const IdentifyConfig& config) {
   l.regressors = l.lift->size() + static_cast<int>(l.input_names.size()) + l.input_lift->size();
   const double bytes = 8.0 * static_cast<double>(data.samples()) * l.regressors * MemoryFactor(config);
   const double gib = bytes / (1ULL << 30);
-  // The process-wide budget (core/resources.hpp) first, then the config's own cap.
-  CheckMemory(bytes, src + ": dictionary",
-              std::to_string(l.regressors) + " regressors x " + std::to_string(data.samples()) + " samples");
   KOOPCTL_THROW_UNLESS(gib <= config.max_memory_gib,
                        src << ": dictionary: " << l.regressors << " regressors x " << data.samples()
                            << " samples would need about " << gib << " GiB, above max_memory_gib = "
                            << config.max_memory_gib);
+  // Then the process-wide budget (core/resources.hpp), which is lower on a small machine.
+  CheckMemory(bytes, src + ": dictionary",
+              std::to_string(l.regressors) + " regressors x " + std::to_string(data.samples()) + " samples");
   for (const auto& e : l.states) l.pairs += std::max(0L, e.rows() - l.lift->delay() - 1);
   KOOPCTL_THROW_UNLESS(l.pairs >= l.regressors,
                        src << ": dictionary: " << l.pairs << " snapshot pairs in " << data.source << " for "
