@@ -11,7 +11,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
   clang libclang-rt-14-dev llvm
-  python3 python3-pytest python3-numpy python3-pandas
+  python3 python3-pytest python3-numpy python3-pandas python3-jsonschema
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -10,6 +10,7 @@
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/identify.hpp"
 #include "koopctl/app/reproduce.hpp"
+#include "koopctl/app/schema.hpp"
 #include "koopctl/app/select.hpp"
 #include "koopctl/app/plot.hpp"
 #include "koopctl/app/tune.hpp"
@@ -87,6 +88,9 @@ int main(int argc, char** argv) {
   auto* rep = app.add_subcommand("reproduce", "The seed paper's study: runs, variants, and a table of its claims");
   rep->add_option("--problem", reproduce.problem, "The paper's problem file")->capture_default_str();
   rep->add_option("--out", reproduce.out, "Output folder")->capture_default_str();
+  rep->add_option("--tuning-budget", reproduce.tuning_budget, "Evaluations per controller in the tuning study")
+      ->check(CLI::Range(1L, 100000000L))
+      ->capture_default_str();
   koopctl::app::PlotArgs plot;
   auto* plt = app.add_subcommand("plot", "Draw the paper's figures (gnuplot) from a simulate report");
   plt->add_option("report", plot.report, "Report file (report.json)")->required();
@@ -104,6 +108,10 @@ int main(int argc, char** argv) {
   tun->add_flag("--quiet", tune.quiet, "No progress line on the terminal");
   tun->add_option("--set", tune.overrides, "Override a problem key: path=value (value as JSON)");
   tun->add_option("--out", tune.out, "Output folder")->required();
+
+  std::string schema_kind;
+  auto* sch = app.add_subcommand("schema", "Print the JSON Schema (draft 2020-12) of an input kind");
+  sch->add_option("kind", schema_kind, "problem | collect")->required();
 
   try {
     app.parse(argc, argv);
@@ -129,6 +137,8 @@ int main(int argc, char** argv) {
       koopctl::app::Select(select);
     } else if (*rep) {
       koopctl::app::Reproduce(reproduce);
+    } else if (*sch) {
+      std::cout << koopctl::app::Schema(schema_kind).dump(2) << "\n";
     } else if (*plt) {
       koopctl::app::Plot(plot);
     } else if (*tun) {
