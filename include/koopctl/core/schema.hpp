@@ -265,29 +265,32 @@ std::vector<std::string> TypeNames() {
   }(std::make_index_sequence<std::variant_size_v<V>>());
 }
 
+/// One alternative's object schema, with its `type` constant first among the properties. A named
+/// function rather than a lambda inside VariantSchema's pack expansion: clang 14 crashes on that.
+template <class Alt>
+Json AlternativeSchema(bool type_required) {
+  SchemaArchive archive;
+  Alt alt;
+  alt.Serialize(&archive);
+  Json object = archive.Object();
+  Json properties = Json::object();
+  properties["type"] = Json{{"const", Alt::kType}};
+  for (const auto& item : object["properties"].items()) properties[item.key()] = item.value();
+  object["properties"] = properties;
+  if (type_required) {
+    Json required = Json::array({"type"});
+    if (object.contains("required"))
+      for (const auto& r : object["required"]) required.push_back(r);
+    object["required"] = required;
+  }
+  return object;
+}
+
 template <class V>
 Json VariantSchema(bool type_required) {
   Json branches = Json::array();
   [&]<size_t... I>(std::index_sequence<I...>) {
-    ((branches.push_back([&] {
-       using Alt = std::variant_alternative_t<I, V>;
-       SchemaArchive archive;
-       Alt alt;
-       alt.Serialize(&archive);
-       Json object = archive.Object();
-       Json properties = Json::object();
-       properties["type"] = Json{{"const", Alt::kType}};
-       for (const auto& item : object["properties"].items()) properties[item.key()] = item.value();
-       object["properties"] = properties;
-       if (type_required) {
-         Json required = Json::array({"type"});
-         if (object.contains("required"))
-           for (const auto& r : object["required"]) required.push_back(r);
-         object["required"] = required;
-       }
-       return object;
-     }())),
-     ...);
+    (branches.push_back(AlternativeSchema<std::variant_alternative_t<I, V>>(type_required)), ...);
   }(std::make_index_sequence<std::variant_size_v<V>>());
   if (branches.size() == 1) return branches[0];
   return Json{{"type", "object"}, {"required", Json::array({"type"})}, {"oneOf", branches}};
