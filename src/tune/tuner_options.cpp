@@ -80,25 +80,18 @@ std::vector<std::string> ReadAlgorithms(ConfigNode& node) {
   return chain;
 }
 
-Parameter ReadParameter(ConfigNode& item) {
-  Parameter p;
-  p.key = item.String("key", std::nullopt);
-  KOOPCTL_THROW_UNLESS(!p.key.empty() && p.key.front() != '.' && p.key.back() != '.',
-                       item.Where("key") << ": expected a dotted key inside the controller block, got \"" << p.key << "\"");
-  if (item.Has("joint")) p.joint = static_cast<int>(item.Integer("joint", std::nullopt, Range::Closed(0, 1)));
-  p.lower = item.Number("lower", std::nullopt);
-  p.upper = item.Number("upper", std::nullopt);
-  p.log = item.Boolean("log", false);
-  KOOPCTL_THROW_UNLESS(p.lower < p.upper, item.Where("lower") << ": expected lower < upper, got lower = " << p.lower
-                                                              << ", upper = " << p.upper);
-  KOOPCTL_THROW_UNLESS(!p.log || p.lower > 0, item.Where("lower") << ": a log-space parameter needs lower > 0, got "
-                                                                  << p.lower);
-  if (item.Has("initial")) p.initial = item.Number("initial", std::nullopt, Range::Closed(p.lower, p.upper));
-  item.Finish();
-  return p;
-}
-
 }  // namespace
+
+void Parameter::Validate(const std::string& where) const {
+  KOOPCTL_THROW_UNLESS(!key.empty() && key.front() != '.' && key.back() != '.',
+                       where << ".key: expected a dotted key inside the controller block, got \"" << key << "\"");
+  KOOPCTL_THROW_UNLESS(lower < upper, where << ".lower: expected lower < upper, got lower = " << lower
+                                            << ", upper = " << upper);
+  KOOPCTL_THROW_UNLESS(!log || lower > 0, where << ".lower: a log-space parameter needs lower > 0, got " << lower);
+  const Range bounds = Range::Closed(lower, upper);
+  KOOPCTL_THROW_UNLESS(!initial || bounds.Contains(*initial),
+                       where << ".initial: expected " << bounds.Describe() << ", got " << *initial);
+}
 
 const std::vector<std::string>& SupportedAlgorithms() {
   static const std::vector<std::string> names = [] {
@@ -142,7 +135,7 @@ TuningOptions TuningOptions::FromConfig(ConfigNode& node) {
                        node.Where("parameters") << ": expected a non-empty list of {\"key\", \"lower\", \"upper\"}");
   for (size_t i = 0; i < list.size(); ++i) {
     ConfigNode item(list[i], node.source(), node.path() + ".parameters[" + std::to_string(i) + "]");
-    Parameter p = ReadParameter(item);
+    const auto p = schema::Read<Parameter>(item);
     for (const auto& other : o.parameters) {
       KOOPCTL_THROW_UNLESS(other.Label() != p.Label() && !(other.key == p.key && (!other.joint || !p.joint)),
                            item.Where("key") << ": \"" << p.Label() << "\" overlaps \"" << other.Label() << "\"");

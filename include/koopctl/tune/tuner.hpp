@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "koopctl/core/config.hpp"
+#include "koopctl/core/schema.hpp"
 #include "koopctl/tune/aggregate.hpp"
 #include "koopctl/tune/constraints.hpp"
 
@@ -54,6 +55,20 @@ struct Parameter {
   double lower = 0, upper = 0;  ///< lower < upper
   bool log = false;
   std::optional<double> initial;  ///< else the controller's current value, clamped into bounds
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using schema::Nvp;
+    a->Visit(Nvp("key", &key, "dotted key inside the controller block (kp, alpha, fractional.tolerance)").Required());
+    a->Visit(Nvp("joint", &joint, "0 or 1: one entry of a per-joint key; absent: both joints with one value")
+                 .In(Range::Closed(0, 1)));
+    a->Visit(Nvp("lower", &lower, "lower bound").Required());
+    a->Visit(Nvp("upper", &upper, "upper bound, > lower").Required());
+    a->Visit(Nvp("log", &log, "search in z = ln θ (by ratios); needs lower > 0"));
+    a->Visit(Nvp("initial", &initial, "start value in [lower, upper]; absent: the controller's, clamped"));
+  }
+  /// The checks across fields (lower < upper, log needs lower > 0, initial in the bounds, a key
+  /// path); InputError names `where`.key and the bad value.
+  void Validate(const std::string& where) const;
   /// "kp", "kp[1]": how the parameter is named in outputs and messages.
   std::string Label() const;
 };
