@@ -34,24 +34,20 @@ fs::path Beside(const fs::path& problem, const fs::path& given, const char* name
   return given.empty() ? problem.parent_path() / name : given;
 }
 
-void RequireControllers(const fs::path& file, const std::vector<std::string>& names) {
+// `file` must have section.<name> for each name; `why` says who needs them.
+void RequireBlocks(const fs::path& file, const std::string& section, const std::vector<std::string>& names,
+                   const std::string& why) {
   const Json json = ReadJsonFile(file);
-  std::string all;
-  for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
   for (const auto& name : names) {
-    KOOPCTL_THROW_UNLESS(json.contains("controllers") && json["controllers"].is_object() &&
-                             json["controllers"].contains(name),
-                         file.string() << ": controllers." << name << ": missing; reproduce needs " << all);
+    KOOPCTL_THROW_UNLESS(json.contains(section) && json[section].is_object() && json[section].contains(name),
+                         file.string() << ": " << section << "." << name << ": missing; " << why);
   }
 }
 
-void RequireTuning(const fs::path& file, const std::vector<std::string>& names) {
-  const Json json = ReadJsonFile(file);
-  for (const auto& name : names) {
-    KOOPCTL_THROW_UNLESS(json.contains("tuning") && json["tuning"].is_object() && json["tuning"].contains(name),
-                         file.string() << ": tuning." << name << ": missing; the tuning study tunes pid, fosmc "
-                                                                 "and kfosmc by their tuning blocks");
-  }
+std::string NeedsAll(const std::vector<std::string>& names) {
+  std::string all;
+  for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+  return "reproduce needs " + all;
 }
 
 // Step 1: reads and validates every input file (InputError, exit 2; nothing is written).
@@ -62,14 +58,15 @@ Inputs CheckInputs(const ReproduceArgs& args) {
   KOOPCTL_THROW_UNLESS(!fs::exists(in.out) || fs::is_directory(in.out),
                        in.out.string() << ": --out exists and is not a folder");
   io::GuardOutputs({in.problem, in.mismatch, in.collect, in.identify}, {in.out});
-  RequireControllers(in.problem, kPaperControllers);
-  RequireTuning(in.problem, kTunedControllers);
+  RequireBlocks(in.problem, "controllers", kPaperControllers, NeedsAll(kPaperControllers));
+  RequireBlocks(in.problem, "tuning", kTunedControllers, "the tuning study tunes pid, fosmc and kfosmc by their "
+                                                         "tuning blocks");
   io::LoadOptions load;
   load.only = {"pid", "fosmc", "kfosmc_model_space"};  // kfosmc's inline recipe is checked as it runs, below
   const io::Problem paper = io::LoadProblem(in.problem, {}, load);
   io::GuardOutputs(io::ProblemFiles(paper), {in.out});
   if (paper.json["controllers"]["pid"].value("output", "torque") == "acceleration") in.pid_other_output = "torque";
-  RequireControllers(in.mismatch, {"fosmc", "kfosmc"});
+  RequireBlocks(in.mismatch, "controllers", {"fosmc", "kfosmc"}, NeedsAll({"fosmc", "kfosmc"}));
   load.only = {"fosmc"};
   io::LoadProblem(in.mismatch, {}, load);
   io::LoadOptions data_only;

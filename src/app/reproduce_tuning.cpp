@@ -96,7 +96,7 @@ Json StudyTuning(const fs::path& problem, long budget, const fs::path& dir, io::
                                   {"tuned_over_paper", r["best"]["cost"].get<double>() / r["initial"]["cost"].get<double>()},
                                   {"files", folder + "/" + name + "/"}};
     columns.push_back(Convergence(r));
-    study["cost"] = r["cost"];
+    if (!study.contains("cost")) study["cost"] = r["cost"];  // the problem's cost block, shared by all three
   }
   out.Add(dir / "convergence.csv", ConvergenceCsv(columns));
   return study;

@@ -40,17 +40,15 @@ void FractionalSpec::ApplyTo(FosmcParams* p) const {
   p->integral_form = form.integral;
 }
 
-void FosmcSpec::Validate(const std::string& where) const {
+void FractionalSpec::ValidateWith(const FosmcParams& params, const std::string& where) const {
   FosmcParams p = params;
-  fractional.ApplyTo(&p);
+  ApplyTo(&p);
   p.Validate(where);
 }
 
-void KfosmcSpec::Validate(const std::string& where) const {
-  FosmcParams p = params;
-  fractional.ApplyTo(&p);
-  p.Validate(where);
-}
+void FosmcSpec::Validate(const std::string& where) const { fractional.ValidateWith(params, where); }
+
+void KfosmcSpec::Validate(const std::string& where) const { fractional.ValidateWith(params, where); }
 
 namespace {
 

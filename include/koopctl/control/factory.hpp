@@ -57,6 +57,8 @@ struct FractionalSpec {
     a->Visit(schema::Nvp("form", &form, "Riemann–Liouville or Caputo, for both groups or per group"));
   }
   void ApplyTo(FosmcParams* p) const;
+  /// Validates the law's parameters with this block applied (FosmcParams::Validate).
+  void ValidateWith(const FosmcParams& params, const std::string& where) const;
 };
 
 struct PidSpec {
