@@ -1,14 +1,17 @@
 #include "koopctl/app/schema.hpp"
 
 #include "koopctl/control/collect_spec.hpp"
+#include "koopctl/control/factory.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/schema.hpp"
 #include "koopctl/io/problem.hpp"
+#include "koopctl/koopman/config.hpp"
+#include "koopctl/koopman/model.hpp"
 #include "koopctl/tune/cost.hpp"
 
 namespace koopctl::app {
 
-std::vector<std::string> SchemaKinds() { return {"problem", "collect"}; }
+std::vector<std::string> SchemaKinds() { return {"problem", "collect", "identify", "model"}; }
 
 Json Schema(const std::string& kind) {
   if (kind == "problem") {
@@ -26,6 +29,20 @@ Json Schema(const std::string& kind) {
     return schema::Document("koopctl collect block",
                             "The `collect` block of a problem file (koopctl collect, inline KFOSMC recipes).",
                             schema::ObjectSchema<control::CollectSpec>());
+  }
+  if (kind == "identify") {
+    Json root = schema::ObjectSchema<koopman::IdentifyConfig>();
+    root["$defs"] = koopman::DictionarySpec::Definitions();  // the specs refer to themselves
+    return schema::Document("koopctl identification config", "The --config file of koopctl identify.", root);
+  }
+  if (kind == "model") {
+    // kfosmc's mode model_space reads a bare operator file (control/factory.hpp) from the same folder.
+    Json root = {{"oneOf", Json::array({schema::ObjectSchema<koopman::ModelFile>(),
+                                        schema::ObjectSchema<control::ModelSpaceFile>()})},
+                 {"$defs", koopman::DictionarySpec::Definitions()}};
+    return schema::Document("koopctl model file",
+                            "A model written by koopctl identify (DESIGN.md, Model JSON), or a model-space operator.",
+                            root);
   }
   const std::string near = NearestWord(kind, SchemaKinds());
   KOOPCTL_THROW("schema " << kind << ": expected " << schema::DescribeChoices(SchemaKinds())

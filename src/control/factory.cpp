@@ -79,20 +79,13 @@ std::unique_ptr<Controller> Build(const FosmcSpec& spec, ConfigNode& block, cons
 
 /// The paper's K, used as it is printed: a continuous-time generator on the lifted state.
 Eigen::Matrix4d ReadModelSpaceOperator(const Json& json, const std::string& source) {
-  KOOPCTL_THROW_UNLESS(json.contains("A") && json["A"].is_array() && json["A"].size() == 4,
-                       source << ": A: expected the 4 x 4 operator K of the model space");
-  Eigen::Matrix4d K;
-  for (int r = 0; r < 4; ++r) {
-    const Json& row = json["A"][r];
-    KOOPCTL_THROW_UNLESS(row.is_array() && row.size() == 4, source << ": A[" << r << "]: expected 4 numbers");
-    for (int c = 0; c < 4; ++c) {
-      KOOPCTL_THROW_UNLESS(row[c].is_number() && std::isfinite(row[c].get<double>()),
-                           source << ": A[" << r << "][" << c << "]: expected a finite number, got "
-                                  << row[c].dump());
-      K(r, c) = row[c].get<double>();
-    }
-  }
-  return K;
+  ConfigNode node(json, source, "");
+  ModelSpaceFile file;
+  schema::Read(node, &file);
+  KOOPCTL_THROW_UNLESS(file.A.value.rows() == 4 && file.A.value.cols() == 4,
+                       source << ": A: expected the 4 x 4 operator K of the model space, got " << file.A.value.rows()
+                              << " x " << file.A.value.cols());
+  return file.A.value;
 }
 
 std::unique_ptr<Controller> Build(const KfosmcSpec& spec, ConfigNode& block, const ControllerContext& context) {

@@ -87,7 +87,7 @@ double ConfigNode::ToNumber(const Json& value, const std::string& where, const R
 double ConfigNode::Number(const std::string& key, std::optional<double> fallback, Range range) {
   const Json* value = Find(key);
   if (!value) {
-    KOOPCTL_THROW_UNLESS(fallback.has_value(), Where(key) << ": missing; expected " << range.Describe());
+    if (!fallback) ThrowMissing(key, "; expected " + range.Describe());
     return *fallback;
   }
   return ToNumber(*value, Where(key), range);
@@ -96,7 +96,7 @@ double ConfigNode::Number(const std::string& key, std::optional<double> fallback
 long ConfigNode::Integer(const std::string& key, std::optional<long> fallback, Range range) {
   const Json* value = Find(key);
   if (!value) {
-    KOOPCTL_THROW_UNLESS(fallback.has_value(), Where(key) << ": missing; expected an integer");
+    if (!fallback) ThrowMissing(key, "; expected an integer");
     return *fallback;
   }
   KOOPCTL_THROW_UNLESS(value->is_number_integer() ||
@@ -108,7 +108,7 @@ long ConfigNode::Integer(const std::string& key, std::optional<long> fallback, R
 bool ConfigNode::Boolean(const std::string& key, std::optional<bool> fallback) {
   const Json* value = Find(key);
   if (!value) {
-    KOOPCTL_THROW_UNLESS(fallback.has_value(), Where(key) << ": missing; expected true or false");
+    if (!fallback) ThrowMissing(key, "; expected true or false");
     return *fallback;
   }
   KOOPCTL_THROW_UNLESS(value->is_boolean(), Where(key) << ": expected true or false, got " << value->dump());
@@ -126,7 +126,7 @@ std::string ConfigNode::String(const std::string& key, std::optional<std::string
   }
   const Json* value = Find(key);
   if (!value) {
-    KOOPCTL_THROW_UNLESS(fallback.has_value(), Where(key) << ": missing; expected " << expected.str());
+    if (!fallback) ThrowMissing(key, "; expected " + expected.str());
     return *fallback;
   }
   KOOPCTL_THROW_UNLESS(value->is_string(), Where(key) << ": expected " << expected.str() << ", got "
@@ -143,8 +143,7 @@ std::string ConfigNode::String(const std::string& key, std::optional<std::string
 Vec2 ConfigNode::Joint(const std::string& key, std::optional<Vec2> fallback, Range range) {
   const Json* value = Find(key);
   if (!value) {
-    KOOPCTL_THROW_UNLESS(fallback.has_value(),
-                         Where(key) << ": missing; expected a number or an array of 2 numbers");
+    if (!fallback) ThrowMissing(key, "; expected a number or an array of 2 numbers");
     return *fallback;
   }
   if (value->is_number()) return Vec2::Constant(ToNumber(*value, Where(key), range));
@@ -176,12 +175,22 @@ std::vector<double> ConfigNode::Numbers(const std::string& key, Range range) {
 
 const Json& ConfigNode::Raw(const std::string& key) {
   const Json* value = Find(key);
-  KOOPCTL_THROW_UNLESS(value != nullptr, Where(key) << ": missing");
+  if (!value) ThrowMissing(key, "");
   return *value;
 }
 
 ConfigNode ConfigNode::Child(const std::string& key) {
   return ConfigNode(Raw(key), source_, path_.empty() ? key : path_ + "." + key);
+}
+
+void ConfigNode::ThrowMissing(const std::string& key, const std::string& expected) const {
+  // An unread key that looks like a typo of the missing one is what the user wrote: report it,
+  // as Finish() would have had reading got that far.
+  for (const auto& item : node_->items()) {
+    if (used_.count(item.key()) == 0 && NearestWord(item.key(), {key}) == key)
+      KOOPCTL_THROW(Where(item.key()) << ": unknown key (did you mean \"" << key << "\"?)");
+  }
+  KOOPCTL_THROW(Where(key) << ": missing" << expected);
 }
 
 void ConfigNode::Finish() const {

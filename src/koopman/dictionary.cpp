@@ -1,7 +1,6 @@
 #include "koopctl/koopman/dictionary.hpp"
 
 #include <algorithm>
-#include <utility>
 
 #include "koopctl/core/config.hpp"
 #include "koopctl/core/error.hpp"
@@ -9,22 +8,8 @@
 #include "dictionaries/builders.hpp"
 
 namespace koopctl::koopman {
-namespace {
 
-// The one list of every implementation: a new dictionary is registered here and is then covered
-// by the contract test.
-const std::vector<std::pair<std::string, internal::Builder>>& Registry() {
-  static const std::vector<std::pair<std::string, internal::Builder>> registry = {
-      {"identity", internal::BuildIdentity},   {"constant", internal::BuildConstant},
-      {"monomials", internal::BuildMonomials}, {"hermite", internal::BuildHermite},
-      {"rbf", internal::BuildRbf},             {"trig", internal::BuildTrig},
-      {"delay", internal::BuildDelay},         {"input_product", internal::BuildInputProduct},
-      {"concatenation", internal::BuildConcatenation},
-  };
-  return registry;
-}
-
-}  // namespace
+nlohmann::json Dictionary::ToJson() const { return nlohmann::json(DictionarySpec::ToJson(Spec())); }
 
 void Dictionary::Lift(const VectorX& x, const VectorX& u, double* out) const {
   KOOPCTL_DEMAND(x.size() >= static_cast<Eigen::Index>(state_dim()) * (delay() + 1));
@@ -38,36 +23,15 @@ VectorX Dictionary::Lift(const VectorX& x, const VectorX& u) const {
   return out;
 }
 
-std::vector<std::string> DictionaryTypes() {
-  std::vector<std::string> types;
-  for (const auto& entry : Registry()) types.push_back(entry.first);
-  return types;
-}
+std::vector<std::string> DictionaryTypes() { return schema::internal::TypeNames<DictionaryVariant>(); }
 
-std::unique_ptr<Dictionary> MakeDictionary(const nlohmann::json& spec, const DictionaryContext& context) {
-  const std::string& where = context.where;
-  if (spec.is_array()) return internal::BuildList(spec, context);
-  KOOPCTL_THROW_UNLESS(spec.is_object() && spec.contains("type") && spec.at("type").is_string(),
-                       where << ": expected a spec {\"type\": ...}, got " << spec.dump().substr(0, 120));
-  const std::string type = spec.at("type").get<std::string>();
-  for (const auto& [name, builder] : Registry()) {
-    if (name == type) return builder(spec, context);
-  }
-  std::string known;
-  std::vector<std::string> names;
-  for (const auto& [name, builder] : Registry()) {
-    known += (known.empty() ? "" : ", ") + name;
-    names.push_back(name);
-  }
-  const std::string best = NearestWord(type, names);
-  KOOPCTL_THROW(internal::Join(where, "type") << ": unknown dictionary type '" << type << "' ("
-                                              << (best.empty() ? "" : "did you mean '" + best + "'? ")
-                                              << "known: " << known << ")");
+std::unique_ptr<Dictionary> MakeDictionary(const DictionarySpec& spec, const DictionaryContext& context) {
+  return std::visit([&](const auto& alt) { return internal::Build(alt, context); }, spec.value);
 }
 
 namespace internal {
 
-int ResolveState(const nlohmann::json& ref, const DictionaryContext& context, const std::string& where) {
+int ResolveState(const Json& ref, const DictionaryContext& context, const std::string& where) {
   const int n = static_cast<int>(context.state_names.size());
   if (ref.is_number_integer()) {
     const int i = ref.get<int>();

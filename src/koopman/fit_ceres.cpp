@@ -74,8 +74,8 @@ FitOutput FitCeres(const Snapshots& s, const IdentifyConfig& config, double lamb
     for (long k = 0; k + 1 < f.cols(); ++k) blocks.push_back(std::make_unique<SnapshotResidual>(&f(0, k), &f(0, k + 1), r, &row));
   RidgeResidual ridge(r, lambda_sum);
   std::unique_ptr<ceres::LossFunction> loss;
-  if (config.loss == LossType::kHuber) loss = std::make_unique<ceres::HuberLoss>(config.loss_scale);
-  if (config.loss == LossType::kCauchy) loss = std::make_unique<ceres::CauchyLoss>(config.loss_scale);
+  if (config.loss.type == LossType::kHuber) loss = std::make_unique<ceres::HuberLoss>(config.loss.scale);
+  if (config.loss.type == LossType::kCauchy) loss = std::make_unique<ceres::CauchyLoss>(config.loss.scale);
 
   ceres::Solver::Options options;
   options.linear_solver_type = LinearSolver(config.ceres.linear_solver);

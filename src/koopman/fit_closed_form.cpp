@@ -54,10 +54,10 @@ void Stls(const MatrixX& g, const MatrixX& h, const VectorX& inv_scale, const Id
     std::vector<int> support(r);
     for (int i = 0; i < r; ++i) support[i] = i;
     VectorX w = out->W.col(j);
-    for (int it = 0; it < config.stls_iterations; ++it) {
+    for (int it = 0; it < config.regularization.iterations; ++it) {
       std::vector<int> keep;
       for (int i : support)
-        if (std::abs(w[i]) >= config.threshold) keep.push_back(i);
+        if (std::abs(w[i]) >= config.regularization.threshold.value_or(0)) keep.push_back(i);
       if (keep.size() == support.size() && it > 0) break;
       support = keep;
       w.setZero();
@@ -127,7 +127,7 @@ FitOutput FitClosedForm(const Snapshots& s, const MatrixX& gram, const MatrixX& 
   const MatrixX h = inv_scale.asDiagonal() * cross / n;
   const VectorX ev = Eigen::SelfAdjointEigenSolver<MatrixX>(g, Eigen::EigenvaluesOnly).eigenvalues();
   out.condition_regularized = ev[0] > 0 ? ev[ev.size() - 1] / ev[0] : INFINITY;
-  Factorization f = config.factorization;
+  Factorization f = config.closed_form.factorization;
   if (f == Factorization::kAuto) f = out.condition_regularized <= kAutoConditionLimit ? Factorization::kLdlt : Factorization::kCod;
   out.factorization = ToString(f);
   MatrixX w;
@@ -160,26 +160,26 @@ FitOutput FitClosedForm(const Snapshots& s, const MatrixX& gram, const MatrixX& 
     out.summary["rank_threshold"] = threshold;
   }
   out.W = inv_scale.asDiagonal() * w;
-  if (config.regularization == RegularizationType::kStls) Stls(g, h, inv_scale, config, &out);
+  if (config.regularization.type == RegularizationType::kStls) Stls(g, h, inv_scale, config, &out);
   out.summary["factorization"] = out.factorization;
   return out;
 }
 
 int ChooseRank(const VectorX& sv, long rows, long cols, const IdentifyConfig& config) {
   const int full = static_cast<int>(sv.size());
-  switch (config.rank_type) {
+  switch (config.rank.type) {
     case RankType::kFull: {
       // Numerical rank, as LAPACK's default threshold.
       const double tol = sv.size() ? sv[0] * std::max(rows, cols) * 1e-16 * 2 : 0;
       return std::max(1, static_cast<int>((sv.array() > tol).count()));
     }
-    case RankType::kInteger: return std::min(config.rank, full);
+    case RankType::kInteger: return std::min(config.rank.rank, full);
     case RankType::kEnergy: {
       const double total = sv.squaredNorm();
       double acc = 0;
       for (int r = 0; r < full; ++r) {
         acc += sv[r] * sv[r];
-        if (acc >= config.energy * total) return r + 1;
+        if (acc >= config.rank.energy * total) return r + 1;
       }
       return full;
     }

@@ -10,7 +10,6 @@
 
 #include "data_select.hpp"
 #include "fit.hpp"
-#include "json_util.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/resources.hpp"
 #include "koopctl/koopman/dictionaries/concatenation.hpp"
@@ -26,7 +25,7 @@ double MemoryFactor(const IdentifyConfig& config) {
   if (config.method == Method::kDmd) return 3.0;  // Θ, stacked copy, U
   if (config.solver == SolverType::kCeres) return 2.5;  // features, dense Jacobian, block overhead
   // auto may leave LDLT for the COD of the stacked copy; ldlt alone needs only the features.
-  return config.factorization == Factorization::kLdlt ? 1.0 : 2.0;
+  return config.closed_form.factorization == Factorization::kLdlt ? 1.0 : 2.0;
 }
 
 // Lifts every usable sample (index >= delay) of every episode: column k of features[e] is
@@ -107,21 +106,21 @@ void Residuals(const Snapshots& s, const MatrixX& W, const MatrixX& C, double* s
 
 // The fitted spec (k-means centers, scalings) in the config's order, so the model lifts exactly
 // as the data was lifted here.
-nlohmann::json FittedSpec(const nlohmann::json& dictionary, const ConcatenatedDictionary& lift,
+DictionaryList FittedSpec(const DictionaryList& dictionary, const ConcatenatedDictionary& lift,
                           const ConcatenatedDictionary& input_lift) {
-  nlohmann::json items = nlohmann::json::array();
+  DictionaryList fitted;
   size_t si = 0, ii = 0;
-  for (const auto& spec : dictionary) {
-    const bool is_input = spec.value("type", "") == "input_product";
-    items.push_back(is_input ? input_lift.items()[ii++]->ToJson() : lift.items()[si++]->ToJson());
+  for (const auto& spec : dictionary.items) {
+    const bool is_input = std::holds_alternative<InputProductSpec>(spec.value);
+    fitted.items.push_back(is_input ? input_lift.items()[ii++]->Spec() : lift.items()[si++]->Spec());
   }
-  return {{"type", "concatenation"}, {"items", items}};
+  return fitted;
 }
 
 struct Lifts {
   std::vector<std::string> state_names, input_names;
   std::vector<MatrixX> states, inputs;
-  nlohmann::json dictionary;
+  DictionaryList dictionary;
   std::shared_ptr<const ConcatenatedDictionary> lift, input_lift;
   int regressors = 0;
   long pairs = 0;
@@ -141,8 +140,9 @@ Lifts Prepare(const Trajectories& data, const IdentifyConfig& config) {
   l.inputs = internal::SelectColumns(data, l.input_names, false, src + ": input");
   l.dictionary = config.dictionary;
   if (config.method == Method::kDmd) {
-    KOOPCTL_THROW_UNLESS(l.dictionary.size() == 1 && l.dictionary[0].value("type", "") == "identity",
-                         src << ": dictionary: method dmd lifts with the identity only, got " << l.dictionary.dump());
+    KOOPCTL_THROW_UNLESS(l.dictionary.items.size() == 1 && std::holds_alternative<IdentitySpec>(l.dictionary.items[0].value),
+                         src << ": dictionary: method dmd lifts with the identity only, got "
+                             << DictionaryList::ToJson(l.dictionary).dump());
   }
   DictionaryContext context;
   context.state_names = l.state_names;
@@ -245,7 +245,7 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
       {"snapshots", s.pairs},
       {"regressors", l.regressors},
       {"residual_rms", std::sqrt(sse / pairs)},
-      {"residual_rms_per_state", internal::VectorToJson(residual_state)},
+      {"residual_rms_per_state", nlohmann::json(schema::VectorToJson(residual_state))},
       // JSON has no infinity: a rank-deficient Θ says so instead.
       {std::isfinite(cond) ? "condition_number" : "rank_deficient",
        std::isfinite(cond) ? nlohmann::json(cond) : nlohmann::json(true)},
@@ -253,9 +253,9 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
       {"effective_rank", fit.rank},
       {"lambda", lambda_sum / pairs},
       {"lambda_absolute", lambda_sum},
-      {"loss", config.ToJson()["loss"]},
-      {"regularization", config.ToJson()["regularization"]},
-      {"solver", config.method == Method::kDmd ? "svd" : config.ToJson()["solver"]},
+      {"loss", nlohmann::json(schema::Write(config.loss))},
+      {"regularization", nlohmann::json(schema::Write(config.regularization))},
+      {"solver", config.method == Method::kDmd ? "svd" : ToString(config.solver)},
       {"output_map", c_how},
       {"message", fit.message},
       {"solver_summary", fit.summary},
@@ -267,10 +267,10 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
   if (std::isfinite(fit.condition_regularized) && fit.condition_regularized > 0)
     fit_json["condition_number_regularized"] = fit.condition_regularized;
   if (scale.size())
-    fit_json["scale"] = {{"type", "standardize"}, {"factors", internal::VectorToJson(scale)},
+    fit_json["scale"] = {{"type", "standardize"}, {"factors", nlohmann::json(schema::VectorToJson(scale))},
                          {"note", "A and B are in original units: the factors are already folded back"}};
   MatrixX A = fit.W.topRows(s.p).transpose(), B = fit.W.bottomRows(s.q).transpose();
-  IdentifyResult out(KoopmanModel(ToString(config.method), data.dt, l.state_names, l.input_names,
+  IdentifyResult out(KoopmanModel(config.method, data.dt, l.state_names, l.input_names,
                                   FittedSpec(l.dictionary, *l.lift, *l.input_lift), std::move(A), std::move(B),
                                   std::move(C), std::move(fit_json), config.source));
   timing["model_s"] = lap();  // spectrum and generator (matrix logarithm)

@@ -11,7 +11,6 @@
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/random.hpp"
 #include "koopctl/koopman/dictionaries/concatenation.hpp"
-#include "json_util.hpp"
 
 namespace koopctl::koopman {
 namespace {
@@ -20,20 +19,12 @@ namespace {
 // real axis, has no real principal logarithm that depends continuously on the data.
 constexpr double kLogEigenvalueTolerance = 1e-8;
 
-nlohmann::json ItemsOf(const nlohmann::json& spec, const std::string& where) {
-  if (spec.is_array()) return spec;
-  KOOPCTL_THROW_UNLESS(spec.is_object() && spec.value("type", "") == "concatenation" && spec.contains("items"),
-                       where << ": expected a list of specs or {\"type\": \"concatenation\", \"items\": [...]}, got "
-                             << spec.dump().substr(0, 120));
-  return spec.at("items");
-}
-
 }  // namespace
 
-void BuildModelDictionaries(const nlohmann::json& spec, const DictionaryContext& context,
+void BuildModelDictionaries(const DictionaryList& list, const DictionaryContext& context,
                             std::shared_ptr<const ConcatenatedDictionary>* lift,
                             std::shared_ptr<const ConcatenatedDictionary>* input_lift) {
-  const nlohmann::json items = ItemsOf(spec, context.where);
+  const std::vector<DictionarySpec>& items = list.items;
   std::vector<std::shared_ptr<const Dictionary>> state_items, input_items;
   for (size_t i = 0; i < items.size(); ++i) {
     DictionaryContext item_context = context;
@@ -49,19 +40,16 @@ void BuildModelDictionaries(const nlohmann::json& spec, const DictionaryContext&
                                                           << "only input_product items");
 }
 
-KoopmanModel::KoopmanModel(std::string method, double dt, std::vector<std::string> state_names,
-                           std::vector<std::string> input_names, const nlohmann::json& dictionary_spec, MatrixX A,
+KoopmanModel::KoopmanModel(Method method, double dt, std::vector<std::string> state_names,
+                           std::vector<std::string> input_names, const DictionaryList& dictionary, MatrixX A,
                            MatrixX B, MatrixX C, nlohmann::json fit, const std::string& source)
-    : method_(std::move(method)), dt_(dt), state_names_(std::move(state_names)), input_names_(std::move(input_names)),
-      A_(std::move(A)), B_(std::move(B)), C_(std::move(C)), fit_(std::move(fit)) {
+    : method_(method), dt_(dt), state_names_(std::move(state_names)), input_names_(std::move(input_names)),
+      dictionary_(dictionary), A_(std::move(A)), B_(std::move(B)), C_(std::move(C)), fit_(std::move(fit)) {
   DictionaryContext context;
   context.state_names = state_names_;
   context.input_names = input_names_;
   context.where = source + ": dictionary";
-  BuildModelDictionaries(dictionary_spec, context, &lift_, &input_lift_);
-  nlohmann::json items = nlohmann::json::array();
-  for (const auto& item : ItemsOf(dictionary_spec, context.where)) items.push_back(item);
-  dictionary_spec_ = {{"type", "concatenation"}, {"items", items}};
+  BuildModelDictionaries(dictionary_, context, &lift_, &input_lift_);
   delay_ = lift_->delay();
   const long p = lift_->size(), q = input_dim() + input_lift_->size(), n = state_dim();
   KOOPCTL_THROW_UNLESS(std::isfinite(dt_) && dt_ > 0, source << ": dt: expected a positive number, got " << dt_);
@@ -171,51 +159,41 @@ VectorX KoopmanModel::AugmentState(const MatrixX& history) const {
 std::vector<std::string> KoopmanModel::lifted_names() const { return lift_->names(); }
 
 nlohmann::json KoopmanModel::ToJson() const {
-  nlohmann::json eig = nlohmann::json::array();
-  for (const auto& lambda : eigenvalues_) eig.push_back({lambda.real(), lambda.imag()});
-  std::vector<std::string> features = input_names_;
-  for (const auto& name : input_lift_->names()) features.push_back(name);
-  nlohmann::json j = {{"method", method_},
-                      {"dt", dt_},
-                      {"state_names", state_names_},
-                      {"input_names", input_names_},
-                      {"delay", delay_},
-                      {"dictionary", dictionary_spec_},
-                      {"lifted_names", lift_->names()},
-                      {"feature_names", features},
-                      {"A", internal::MatrixToJson(A_)},
-                      {"B", internal::MatrixToJson(B_)},
-                      {"C", internal::MatrixToJson(C_)},
-                      {"eigenvalues", eig},
-                      {"fit", fit_}};
+  ModelFile file;
+  file.method = method_;
+  file.dt = dt_;
+  file.state_names = state_names_, file.input_names = input_names_;
+  file.delay = delay_;
+  file.dictionary.value = ConcatenationSpec{dictionary_};
+  file.lifted_names = lift_->names();
+  file.feature_names = input_names_;
+  for (const auto& name : input_lift_->names()) file.feature_names.push_back(name);
+  file.A.value = A_, file.B.value = B_, file.C.value = C_;
+  for (const auto& lambda : eigenvalues_) file.eigenvalues.push_back({lambda.real(), lambda.imag()});
+  file.fit = fit_;
   if (has_generator_) {
-    j["generator"] = {{"F", internal::MatrixToJson(F_)}, {"G", internal::MatrixToJson(G_)}};
+    file.generator = {{"F", schema::MatrixToJson(F_)}, {"G", schema::MatrixToJson(G_)}};
   } else {
-    j["generator"] = nullptr;
-    j["generator_reason"] = generator_reason_;
+    file.generator_reason = generator_reason_;
   }
-  return j;
+  return nlohmann::json(schema::Write(file));
 }
 
-KoopmanModel KoopmanModel::FromJson(const nlohmann::json& json, const std::string& source) {
-  const std::string where = source + ": ";
-  internal::CheckKeys(json, {"method", "dt", "state_names", "input_names", "delay", "dictionary", "lifted_names",
-                             "feature_names", "A", "B", "C", "eigenvalues", "fit", "generator", "generator_reason"},
-                      where);
-  const std::string method = internal::GetString(json, "method", where);
-  KOOPCTL_THROW_UNLESS(method == "dmd" || method == "edmd" || method == "edmdc",
-                       where << "method: expected dmd | edmd | edmdc, got '" << method << "'");
-  const auto state_names = internal::GetStringList(json, "state_names", where);
-  const auto input_names = json.contains("input_names") ? internal::GetStringList(json, "input_names", where)
-                                                        : std::vector<std::string>{};
-  for (const char* key : {"dictionary", "A", "B", "C"})
-    KOOPCTL_THROW_UNLESS(json.contains(key), where << key << ": missing");
-  MatrixX A = internal::MatrixFromJson(json.at("A"), where + "A");
-  MatrixX B = internal::MatrixFromJson(json.at("B"), where + "B");
-  MatrixX C = internal::MatrixFromJson(json.at("C"), where + "C", A.cols());
+KoopmanModel KoopmanModel::FromJson(const Json& json, const std::string& source) {
+  ConfigNode node(json, source, "");
+  ModelFile file;
+  schema::Read(node, &file);
+  // A concatenation is the list it holds; any other spec is a list of one.
+  const auto* concatenation = std::get_if<ConcatenationSpec>(&file.dictionary.value);
+  const DictionaryList items = concatenation ? concatenation->items : DictionaryList{{file.dictionary}};
+  MatrixX& A = file.A.value;
+  MatrixX& B = file.B.value;
+  MatrixX& C = file.C.value;
+  // [] has no row to carry a column count: a 0-row C has p columns, a 0 x 0 B is p x 0.
+  if (C.rows() == 0) C.resize(0, A.cols());
   if (B.rows() == 0 && B.cols() == 0) B.resize(A.rows(), 0);
-  return KoopmanModel(method, internal::GetNumber(json, "dt", where), state_names, input_names, json.at("dictionary"),
-                      std::move(A), std::move(B), std::move(C), json.value("fit", nlohmann::json::object()), source);
+  return KoopmanModel(file.method, file.dt, file.state_names, file.input_names, items, std::move(A), std::move(B),
+                      std::move(C), nlohmann::json(file.fit), source);
 }
 
 MatrixX KoopmanModel::Rollout(const VectorX& x_aug, const MatrixX& u) const {

@@ -1,5 +1,5 @@
 target_sources(koopctl PRIVATE
-  ${CMAKE_CURRENT_LIST_DIR}/json_util.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/dictionary_spec.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dictionary.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dictionaries/basic.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dictionaries/polynomial.cpp

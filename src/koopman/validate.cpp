@@ -5,20 +5,25 @@
 #include <cmath>
 
 #include "data_select.hpp"
-#include "json_util.hpp"
+#include "koopctl/core/schema_eigen.hpp"
 #include "koopctl/core/error.hpp"
 
 namespace koopctl::koopman {
+namespace {
+
+nlohmann::json Vec(const VectorX& v) { return nlohmann::json(schema::VectorToJson(v)); }
+
+}  // namespace
 
 nlohmann::json ValidationResult::ToJson() const {
-  nlohmann::json j = {{"horizon", horizon}, {"names", names}, {"rmse", internal::VectorToJson(rmse)},
-                      {"nrmse", internal::VectorToJson(nrmse)}, {"windows", windows}};
+  nlohmann::json j = {{"horizon", horizon}, {"names", names}, {"rmse", Vec(rmse)},
+                      {"nrmse", Vec(nrmse)}, {"windows", windows}};
   j["horizons"] = nlohmann::json::array();
   j["per_horizon"] = nlohmann::json::array();
   for (const auto& h : per_horizon) {
     j["horizons"].push_back(h.horizon);
-    j["per_horizon"].push_back({{"horizon", h.horizon}, {"rmse", internal::VectorToJson(h.rmse)},
-                                {"nrmse", internal::VectorToJson(h.nrmse)}, {"windows", h.windows}});
+    j["per_horizon"].push_back({{"horizon", h.horizon}, {"rmse", Vec(h.rmse)},
+                                {"nrmse", Vec(h.nrmse)}, {"windows", h.windows}});
   }
   return j;
 }

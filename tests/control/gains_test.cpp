@@ -33,8 +33,8 @@ std::string DoubleIntegratorModel() {
   MatrixX A = MatrixX::Identity(4, 4), B = MatrixX::Zero(4, 2);
   A(0, 2) = A(1, 3) = dt;
   B(2, 0) = B(3, 1) = dt;
-  const koopman::KoopmanModel model("edmdc", dt, {"q1", "q2", "dq1", "dq2"}, {"tau1", "tau2"},
-                                    nlohmann::json::array({{{"type", "identity"}}}), A, B, MatrixX::Identity(4, 4));
+  const koopman::KoopmanModel model(koopman::Method::kEdmdc, dt, {"q1", "q2", "dq1", "dq2"}, {"tau1", "tau2"},
+                                    koopman::DictionaryList{{{koopman::IdentitySpec{}}}}, A, B, MatrixX::Identity(4, 4));
   const std::string path = ::testing::TempDir() + "/koopctl_gains_model_" +
                            ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".json";
   std::ofstream(path) << model.ToJson().dump();

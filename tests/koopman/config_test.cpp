@@ -24,10 +24,10 @@ Trajectories SmallLinear(int episodes = 2, int samples = 30) {
 
 TEST(Config, UnknownKeySuggestsTheNearestValidKey) {
   ExpectInputError([] { Config({{"dictonary", nlohmann::json::array()}}); },
-                   {"test.json", "dictonary", "did you mean 'dictionary'"});
+                   {"test.json", "dictonary", "(did you mean \"dictionary\"?)"});
   ExpectInputError([] { Config({{"regularization", {{"type", "ridge"}, {"lamda", 1}}}}); },
-                   {"test.json", "regularization.lamda", "did you mean 'lambda'"});
-  ExpectInputError([] { Config({{"ceres", {{"linear_solvr", "dense_qr"}}}}); }, {"ceres.linear_solvr", "'linear_solver'"});
+                   {"test.json", "regularization.lamda", "(did you mean \"lambda\"?)"});
+  ExpectInputError([] { Config({{"ceres", {{"linear_solvr", "dense_qr"}}}}); }, {"ceres.linear_solvr", "\"linear_solver\""});
 }
 
 TEST(Config, BadValuesNameTheKeyAndTheValue) {
@@ -47,9 +47,9 @@ TEST(Config, JsonRoundTrip) {
 
 TEST(Config, UnknownDictionaryTypeNamesTheKey) {
   ExpectInputError([] { Identify(SmallLinear(), Config({{"dictionary", {{{"type", "identity"}}, {{"type", "hermit"}, {"degree", 2}}}}})); },
-                   {"test.json: dictionary[1].type", "hermit", "did you mean 'hermite'"});
+                   {"test.json: dictionary[1].type", "hermit", "(did you mean \"hermite\"?)"});
   ExpectInputError([] { Identify(SmallLinear(), Config({{"dictionary", {{{"type", "monomials"}, {"degre", 2}}}}})); },
-                   {"dictionary[0].degre", "did you mean 'degree'"});
+                   {"dictionary[0].degre", "(did you mean \"degree\"?)"});
 }
 
 TEST(Config, TooFewSnapshotsGivesTheCounts) {

@@ -27,6 +27,11 @@ nlohmann::json SampleSpec(const std::string& type) {
   return nullptr;
 }
 
+// The spec read as the config reader reads it (messages name "test.json: dictionary[0]").
+std::unique_ptr<Dictionary> Make(const nlohmann::json& spec, const DictionaryContext& context) {
+  return MakeDictionary(ParseDictionarySpec(Json(spec), "test.json", "dictionary[0]"), context);
+}
+
 struct ContractData {
   std::vector<MatrixX> episodes;
   DictionaryContext context;
@@ -48,7 +53,7 @@ TEST(DictionaryContract, EveryRegisteredTypeHonoursTheContract) {
     SCOPED_TRACE(type);
     const nlohmann::json spec = SampleSpec(type);
     ASSERT_FALSE(spec.is_null()) << "no sample spec for registered type " << type;
-    const auto dict = MakeDictionary(spec, d.context);
+    const auto dict = Make(spec, d.context);
     EXPECT_EQ(dict->state_dim(), 3);
     EXPECT_GT(dict->size(), 0);
     EXPECT_EQ(static_cast<int>(dict->names().size()), dict->size());
@@ -61,7 +66,7 @@ TEST(DictionaryContract, EveryRegisteredTypeHonoursTheContract) {
     // (fitted centers and scalings live in the spec; JSON doubles round-trip exactly).
     DictionaryContext no_data = d.context;
     no_data.data = nullptr;
-    const auto reloaded = MakeDictionary(nlohmann::json::parse(dict->ToJson().dump()), no_data);
+    const auto reloaded = Make(nlohmann::json::parse(dict->ToJson().dump()), no_data);
     EXPECT_EQ(reloaded->Lift(x, u), z);
     EXPECT_EQ(reloaded->ToJson(), dict->ToJson());
     EXPECT_EQ(reloaded->names(), dict->names());
@@ -133,11 +138,11 @@ TEST(Dictionary, KMeansIsSeededAndFindsSeparatedClusters) {
 TEST(Dictionary, UnknownTypeNamesTheKeyAndSuggests) {
   ContractData d;
   try {
-    MakeDictionary({{"type", "rbff"}}, d.context);
+    Make({{"type", "rbff"}}, d.context);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("test.json: dictionary[0].type"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("did you mean 'rbf'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(did you mean \"rbf\"?)"), std::string::npos) << e.what();
   }
 }
 

@@ -88,7 +88,7 @@ TEST(Model, AffineStepIsThePredictionSplitIntoDriftAndGain) {
 }
 
 TEST(Model, AugmentStatePutsTheNewestSampleFirst) {
-  const KoopmanModel model("edmdc", 0.1, {"y"}, {}, nlohmann::json::array({{{"type", "identity"}}, {{"type", "delay"}, {"lags", 2}}}),
+  const KoopmanModel model(Method::kEdmdc, 0.1, {"y"}, {}, DictionaryList{{{IdentitySpec{}}, {DelaySpec{2}}}},
                            MatrixX::Identity(3, 3) * 0.5, MatrixX(3, 0), (MatrixX(1, 3) << 1, 0, 0).finished());
   const VectorX x = model.AugmentState((MatrixX(4, 1) << 9, 1, 2, 3).finished());
   EXPECT_EQ(x, (VectorX(3) << 3, 2, 1).finished());
@@ -105,7 +105,7 @@ TEST(Model, GeneratorRecoversTheContinuousSystem) {
   M.topRightCorner(3, 2) = G * dt;
   const MatrixX E = M.exp();  // Van Loan: [[Ad, Bd], [0, I]]
   const MatrixX Ad = E.topLeftCorner(3, 3), Bd = E.topRightCorner(3, 2);
-  const KoopmanModel direct("edmdc", dt, {"a", "b", "c"}, {"u", "v"}, nlohmann::json::array({{{"type", "identity"}}}), Ad,
+  const KoopmanModel direct(Method::kEdmdc, dt, {"a", "b", "c"}, {"u", "v"}, DictionaryList{{{IdentitySpec{}}}}, Ad,
                             Bd, MatrixX::Identity(3, 3));
   ASSERT_TRUE(direct.has_generator()) << direct.generator_reason();
   // 1e-10: expm and logm are each accurate to ~1e-14 for this well-conditioned 5 x 5; /dt gives 20x.
@@ -126,7 +126,7 @@ TEST(Model, GeneratorIsRefusedForNegativeRealOrZeroEigenvalues) {
   for (const double bad : {-0.5, 0.0}) {
     SCOPED_TRACE(bad);
     const MatrixX A = (MatrixX(2, 2) << bad, 0.1, 0, 0.9).finished();
-    const KoopmanModel model("edmd", 0.1, {"a", "b"}, {}, nlohmann::json::array({{{"type", "identity"}}}), A,
+    const KoopmanModel model(Method::kEdmd, 0.1, {"a", "b"}, {}, DictionaryList{{{IdentitySpec{}}}}, A,
                              MatrixX(2, 0), MatrixX::Identity(2, 2));
     EXPECT_FALSE(model.has_generator());
     EXPECT_NE(model.generator_reason().find(bad < 0 ? "negative real axis" : "zero"), std::string::npos)
@@ -139,7 +139,7 @@ TEST(Model, GeneratorIsRefusedForNegativeRealOrZeroEigenvalues) {
 }
 
 TEST(Model, FromJsonRejectsWrongSizes) {
-  const KoopmanModel model("edmd", 0.1, {"a", "b"}, {}, nlohmann::json::array({{{"type", "identity"}}}),
+  const KoopmanModel model(Method::kEdmd, 0.1, {"a", "b"}, {}, DictionaryList{{{IdentitySpec{}}}},
                            MatrixX::Identity(2, 2), MatrixX(2, 0), MatrixX::Identity(2, 2));
   auto j = model.ToJson();
   j["A"] = {{1.0}};

@@ -28,8 +28,8 @@ TEST(Validate, KnownBiasGivesTheComputedError) {
   const double a = 0.9, c = 0.5, b = 0.01;
   const int N = 5;
   const Trajectories data = testing::LinearData(MatrixX::Constant(1, 1, a), MatrixX::Constant(1, 1, c), 2, 60, 3);
-  const KoopmanModel model("edmdc", data.dt, data.state_names, data.input_names,
-                           nlohmann::json::array({{{"type", "identity"}}, {{"type", "constant"}}}),
+  const KoopmanModel model(Method::kEdmdc, data.dt, data.state_names, data.input_names,
+                           DictionaryList{{{IdentitySpec{}}, {ConstantSpec{}}}},
                            (MatrixX(2, 2) << a, b, 0, 1).finished(), (MatrixX(2, 1) << c, 0).finished(),
                            (MatrixX(1, 2) << 1, 0).finished());
   const auto v = Validate(model, data, N);

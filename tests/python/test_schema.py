@@ -132,3 +132,104 @@ def test_dollar_schema_key_is_accepted():
 def test_unknown_kind_is_refused():
     r = subprocess.run([BINARY, "schema", "problme"], capture_output=True, text=True)
     assert r.returncode == 2 and "did you mean \"problem\"" in r.stderr, r.stderr
+
+
+# --- identification configs and model files -------------------------------------------------------
+
+VALID = SOURCE / "tests/malformed/valid"
+# Beyond problems/: the test data that koopctl accepts (the fuzz seeds also hold refused inputs).
+TEST_INPUTS = {
+    "identify": [VALID / "ident.json", SOURCE / "tests/fuzz/seeds/identify_config/arm.json",
+                 SOURCE / "tests/fuzz/seeds/identify_config/dmd.json"],
+    "model": [VALID / "model.json", SOURCE / "tests/malformed/model/valid_model.json",
+              *sorted((SOURCE / "tests/fuzz/seeds/model").glob("*.json"))],
+}
+
+
+def recipe_identify_blocks():
+    out = []
+    for path in shipped("problem"):
+        for name, block in json.loads(path.read_text()).get("controllers", {}).items():
+            if block.get("type") == "kfosmc" and isinstance(block.get("model"), dict):
+                out.append((f"{path.name}: controllers.{name}.model.identify", block["model"]["identify"]))
+    return out
+
+
+def written_model(d):
+    """A model koopctl identify writes now (the schema must describe its own output)."""
+    out = Path(d) / "written.json"
+    r = subprocess.run([BINARY, "identify", VALID / "data.csv", "--config", VALID / "ident.json", "--out", out],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return json.loads(out.read_text())
+
+
+@pytest.mark.parametrize("kind", ["identify", "model"])
+def test_test_data_validates(kind):
+    inputs = [(str(p.relative_to(SOURCE)), json.loads(p.read_text())) for p in TEST_INPUTS[kind]]
+    with tempfile.TemporaryDirectory(prefix="koopctl_schema_") as d:
+        inputs += recipe_identify_blocks() if kind == "identify" else [("written model", written_model(d))]
+    assert len(inputs) >= 3
+    v = validator(kind)
+    for name, value in inputs:
+        errors = [e.message for e in v.iter_errors(value)]
+        assert not errors, f"{name}: {errors[:3]}"
+
+
+def refused_by_identify(config):
+    with tempfile.TemporaryDirectory(prefix="koopctl_schema_") as d:
+        path, out = Path(d) / "c.json", Path(d) / "m.json"
+        path.write_text(json.dumps(config))
+        r = subprocess.run([BINARY, "identify", VALID / "data.csv", "--config", path, "--out", out],
+                           capture_output=True, text=True)
+        return r.returncode == 2 and not out.exists(), r.stderr
+
+
+def refused_by_validate(model):
+    with tempfile.TemporaryDirectory(prefix="koopctl_schema_") as d:
+        path, out = Path(d) / "m.json", Path(d) / "r.json"
+        path.write_text(json.dumps(model))
+        r = subprocess.run([BINARY, "validate", path, VALID / "data.csv", "--out", out], capture_output=True, text=True)
+        return r.returncode == 2 and not out.exists(), r.stderr
+
+
+BAD_IDENTIFY = {
+    "unknown_key": lambda c: c.update({"regularisation": {"lambda": 1}}),
+    "nested_unknown_key": lambda c: c["dictionary"][1].update({"off": ["q1"]}),
+    "string_for_number": lambda c: c.update({"regularization": {"lambda": "1e-6"}}),
+    "method_typo": lambda c: c.update({"method": "edmdd"}),
+    "dictionary_type_typo": lambda c: c["dictionary"][1].update({"type": "trigg"}),
+    "out_of_range": lambda c: c["dictionary"].append({"type": "monomials", "degree": 0}),
+}
+
+BAD_MODEL = {
+    "unknown_key": lambda m: m.update({"extra": 1}),
+    "string_for_number": lambda m: m.update({"dt": "0.002"}),
+    "matrix_entry_string": lambda m: m["A"][0].__setitem__(0, "x"),
+    "method_typo": lambda m: m.update({"method": "edmdd"}),
+    "dictionary_type_typo": lambda m: m["dictionary"]["items"][0].update({"type": "identiy"}),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_IDENTIFY))
+def test_identify_schema_refuses_what_koopctl_refuses(case):
+    v = validator("identify")
+    good = json.loads((VALID / "ident.json").read_text())
+    assert not list(v.iter_errors(good))
+    bad = copy.deepcopy(good)
+    BAD_IDENTIFY[case](bad)
+    assert list(v.iter_errors(bad)), f"the schema accepts {case}"
+    refused, stderr = refused_by_identify(bad)
+    assert refused, stderr
+
+
+@pytest.mark.parametrize("case", sorted(BAD_MODEL))
+def test_model_schema_refuses_what_koopctl_refuses(case):
+    v = validator("model")
+    good = json.loads((VALID / "model.json").read_text())
+    assert not list(v.iter_errors(good))
+    bad = copy.deepcopy(good)
+    BAD_MODEL[case](bad)
+    assert list(v.iter_errors(bad)), f"the schema accepts {case}"
+    refused, stderr = refused_by_validate(bad)
+    assert refused, stderr

@@ -24,6 +24,7 @@
 #include "koopctl/control/controllers/pid.hpp"
 #include "koopctl/core/config.hpp"
 #include "koopctl/core/schema.hpp"
+#include "koopctl/core/schema_eigen.hpp"
 #include "koopctl/koopman/model.hpp"
 #include "koopctl/model/manipulator_plant.hpp"
 #include "koopctl/model/plant_config.hpp"
@@ -121,6 +122,20 @@ struct KfosmcSpec {
                                        "additionalProperties": false}]})"));
   }
   void Validate(const std::string& where) const;
+};
+
+/// The file of kfosmc's mode "model_space": the paper's operator K on y = (q1, q2, dq1, dq2).
+struct ModelSpaceFile {
+  std::string description, method;
+  std::vector<std::string> state_names;
+  schema::Matrix A;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("description", &description, "where K comes from (for the record)"));
+    a->Visit(schema::Nvp("method", &method, "how K was obtained (for the record)"));
+    a->Visit(schema::Nvp("state_names", &state_names, "the states y, in order (for the record)"));
+    a->Visit(schema::Nvp("A", &A, "K, 4 x 4, rows: the continuous-time generator of dy/dt = K y + u").Required());
+  }
 };
 
 struct ZeroTorqueSpec {

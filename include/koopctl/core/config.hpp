@@ -82,6 +82,8 @@ class ConfigNode {
 
  private:
   const Json* Find(const std::string& key);
+  /// Throws "key: missing<expected>", or the unknown-key error of a near miss of `key`.
+  [[noreturn]] void ThrowMissing(const std::string& key, const std::string& expected) const;
   double ToNumber(const Json& value, const std::string& where, const Range& range) const;
 
   const Json* node_;

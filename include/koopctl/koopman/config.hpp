@@ -1,61 +1,42 @@
 #pragma once
-// Identification options (the config file `IDENT.json` of `koopctl identify`).
+// Identification options (the config file `IDENT.json` of `koopctl identify`), declared once
+// below (core/schema.hpp): every key with its default, range or choices and a one-line doc; the
+// reader, `koopctl schema identify` and the written-back config (a model's fit.config) all come
+// from these declarations. What the one-line docs cannot say:
 //
-// Keys (contract; unknown keys are InputErrors that suggest the nearest valid key):
-//   state          [names]        state columns, in order (default: every state column of the data)
-//   input          [names]        input columns, may be [] (default: every input column of the data
-//                                 for dmd and edmdc, none for edmd)
-//   method         "dmd" | "edmd" | "edmdc"
-//                  dmd: identity lift with SVD truncation (`rank`), inputs (if any) give B;
-//                  edmd: dictionary lift, no input; edmdc: dictionary lift with inputs (A and B).
-//   dictionary     [specs]        lifts concatenated in order (see dictionary.hpp, dictionaries/)
-//   regularization {"type": "ridge", "lambda": λ} or {"type": "stls", "lambda": λ, "threshold": t}
-//                  λ is per sample: with N snapshot pairs the fit minimizes
-//                  (1/N) Σ_k |z_{k+1} - A z_k - B φ_k|² + λ |[A B]|²_F, i.e. it solves
-//                  (ΘᵀΘ/N + λI) W = ΘᵀY/N, so the same λ means the same at any data size (the same
-//                  data repeated 4 times gives the same model). {"lambda_absolute": μ} instead
-//                  minimizes Σ_k |...|² + μ |[A B]|²_F (μ = λN; the meaning before 2026-12).
-//                  stls (sequential thresholded least squares, SINDy-style sparsity) zeroes
-//                  coefficients with |w| < t and refits the rest (closed form only, up to
-//                  `iterations`, default 10).
-//   scale          "none" (default) | "standardize": regressor j (a lifted feature or input
-//                  feature) is divided by its standard deviation over the pairs (its rms if
-//                  constant) before the solve, so λ weighs every feature alike; the factors are
-//                  stored in the model's fit and folded back into A and B, which are in the
-//                  original units (prediction undoes the scaling). No centering: the model
-//                  z+ = A z + B φ has no intercept to absorb it. Closed form only.
-//   solver         "closed_form" | "ceres"
-//   closed_form    {"factorization": "auto" | "ldlt" | "qr" | "cod"}
-//                  ldlt: normal equations (memory O(regressors²)); qr: column-pivoting QR of the
-//                  stacked regressors; cod: complete orthogonal decomposition of the stacked
-//                  [Θ/√N; √λ I] (rank-revealing: minimum-norm least squares, the same answer as
-//                  numpy.linalg.lstsq), with the rank threshold |r_ii| <= ε max(rows, cols) |r_11|
-//                  (LAPACK's and numpy's default rcond); auto (default): ldlt when the condition
-//                  number of ΘᵀΘ/N + λI is at most 1e6 (LDLT's error is about ε times that:
-//                  1e-10), else cod. The model records the factorization and the effective rank.
-//   time           {"tolerance": r, "resample": "none" | "linear"}  r (default 2e-3): a step may
-//                  differ from the mean step by r times it, so that a log printed with few digits
-//                  is not taken for a jittered one (a 128 Hz log up to 1 s printed with 5
-//                  significant digits has steps off by up to 1.3e-3); the mean step is the model's
-//                  dt. resample "linear"
-//                  puts jittered logs on a uniform grid of the mean step (states interpolated
-//                  linearly, inputs held between samples and averaged over each grid step); without
-//                  it a step outside the
-//                  tolerance is refused.
-//   loss           {"type": "squared" | "huber" | "cauchy", "scale": s}   Ceres only
-//   rank           dmd only: an integer r, an energy fraction in (0, 1), or "optimal"
-//                  (Gavish–Donoho hard threshold for unknown noise, ω(β) · median singular value)
-//   seed           unsigned integer for anything random (k-means), default 0
-//   ceres          {"max_iterations", "linear_solver": "dense_qr" | "dense_normal_cholesky" |
-//                   "sparse_normal_cholesky", "num_threads", "function_tolerance"}
-//   max_memory_gib refuse a data set whose regressor matrix would need more (default 8)
+//   regularization.lambda is per sample: with N snapshot pairs the fit minimizes
+//     (1/N) Σ_k |z_{k+1} - A z_k - B φ_k|² + λ |[A B]|²_F, i.e. it solves (ΘᵀΘ/N + λI) W = ΘᵀY/N,
+//     so the same λ means the same at any data size (the same data repeated 4 times gives the
+//     same model). lambda_absolute μ instead minimizes Σ_k |...|² + μ |[A B]|²_F (μ = λN; the
+//     meaning before 2026-12). stls (sequential thresholded least squares, SINDy-style sparsity)
+//     zeroes coefficients with |w| < threshold and refits the rest (closed form only).
+//   scale "standardize" divides regressor j by its standard deviation over the pairs (its rms if
+//     constant) before the solve, so that λ weighs every feature alike; the factors are stored in
+//     the model's fit and folded back into A and B, which stay in the original units. No
+//     centering: z+ = A z + B φ has no intercept to absorb it.
+//   closed_form.factorization: ldlt solves the normal equations (memory O(regressors²)); qr is a
+//     column-pivoting QR of the stacked regressors; cod a complete orthogonal decomposition of
+//     [Θ/√N; √λ I] (minimum-norm least squares, numpy.linalg.lstsq's answer, with LAPACK's rank
+//     threshold |r_ii| <= ε max(rows, cols) |r_11|); auto: ldlt when the condition number of
+//     ΘᵀΘ/N + λI is at most 1e6 (LDLT's error is about ε times that: 1e-10), else cod.
+//   time.tolerance (default 2e-3): a step may differ from the mean step by this fraction of it, so
+//     that a log printed with few digits is not taken for a jittered one (a 128 Hz log up to 1 s
+//     printed with 5 significant digits has steps off by up to 1.3e-3). resample "linear" puts
+//     jittered logs on a uniform grid of the mean step (states interpolated linearly, inputs held
+//     and averaged over each grid step); without it a step outside the tolerance is refused.
+//   rank (dmd only): an integer r, an energy fraction in (0, 1), or "optimal" (Gavish–Donoho hard
+//     threshold for unknown noise, ω(β) · median singular value).
 
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <span>
 #include <vector>
+
+#include "koopctl/core/schema.hpp"
+#include "koopctl/koopman/dictionary_spec.hpp"
 
 namespace koopctl::koopman {
 
@@ -63,21 +44,113 @@ enum class Method { kDmd, kEdmd, kEdmdc };
 enum class SolverType { kClosedForm, kCeres };
 enum class RegularizationType { kRidge, kStls };
 enum class LossType { kSquared, kHuber, kCauchy };
-enum class RankType { kFull, kInteger, kEnergy, kOptimal };
 enum class Factorization { kAuto, kLdlt, kQr, kCod };
 enum class Scaling { kNone, kStandardize };
 enum class Resample { kNone, kLinear };
 
-std::string ToString(Method method);
-std::string ToString(Factorization factorization);
-std::string ToString(Resample resample);
+// One name table per enum: the reader, the writer and the schema all use it.
+inline std::span<const schema::Choice<Method>> Choices(Method) {
+  static constexpr schema::Choice<Method> kNames[] = {
+      {Method::kDmd, "dmd"}, {Method::kEdmd, "edmd"}, {Method::kEdmdc, "edmdc"}};
+  return kNames;
+}
+inline std::span<const schema::Choice<SolverType>> Choices(SolverType) {
+  static constexpr schema::Choice<SolverType> kNames[] = {{SolverType::kClosedForm, "closed_form"},
+                                                          {SolverType::kCeres, "ceres"}};
+  return kNames;
+}
+inline std::span<const schema::Choice<RegularizationType>> Choices(RegularizationType) {
+  static constexpr schema::Choice<RegularizationType> kNames[] = {{RegularizationType::kRidge, "ridge"},
+                                                                  {RegularizationType::kStls, "stls"}};
+  return kNames;
+}
+inline std::span<const schema::Choice<LossType>> Choices(LossType) {
+  static constexpr schema::Choice<LossType> kNames[] = {
+      {LossType::kSquared, "squared"}, {LossType::kHuber, "huber"}, {LossType::kCauchy, "cauchy"}};
+  return kNames;
+}
+inline std::span<const schema::Choice<Factorization>> Choices(Factorization) {
+  static constexpr schema::Choice<Factorization> kNames[] = {{Factorization::kAuto, "auto"},
+                                                             {Factorization::kLdlt, "ldlt"},
+                                                             {Factorization::kQr, "qr"},
+                                                             {Factorization::kCod, "cod"}};
+  return kNames;
+}
+inline std::span<const schema::Choice<Scaling>> Choices(Scaling) {
+  static constexpr schema::Choice<Scaling> kNames[] = {{Scaling::kNone, "none"}, {Scaling::kStandardize, "standardize"}};
+  return kNames;
+}
+inline std::span<const schema::Choice<Resample>> Choices(Resample) {
+  static constexpr schema::Choice<Resample> kNames[] = {{Resample::kNone, "none"}, {Resample::kLinear, "linear"}};
+  return kNames;
+}
+
+template <schema::NamedEnum E>
+std::string ToString(E value) {
+  return schema::ToName(value);
+}
+
+struct Regularization {
+  RegularizationType type = RegularizationType::kRidge;
+  double lambda = 0;                      ///< per sample (see the header)
+  std::optional<double> lambda_absolute;  ///< on the summed problem; replaces lambda when set
+  std::optional<double> threshold;        ///< stls only
+  int iterations = 10;                    ///< stls only
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using schema::Nvp;
+    a->Visit(Nvp("type", &type, "ridge (Tikhonov) or stls (sparse: thresholded refits)"));
+    a->Visit(Nvp("lambda", &lambda, "λ per snapshot pair").In(Range::NonNegative()));
+    a->Visit(Nvp("lambda_absolute", &lambda_absolute, "λ on the summed problem (= λ N), instead of lambda")
+                 .In(Range::NonNegative()));
+    a->Visit(Nvp("threshold", &threshold, "stls: coefficients below this are zeroed").In(Range::NonNegative()));
+    a->Visit(Nvp("iterations", &iterations, "stls: threshold-and-refit rounds").In(Range::Closed(1, 1000)));
+  }
+  void Validate(const std::string& where) const;
+};
+
+struct ClosedFormOptions {
+  Factorization factorization = Factorization::kAuto;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("factorization", &factorization, "how the least-squares problem is solved (see the header)"));
+  }
+};
 
 /// How timestamps are checked and, by choice, resampled (the config's `time` block).
 struct TimeOptions {
   double tolerance = 2e-3;  ///< relative deviation of a step from the mean step
   Resample resample = Resample::kNone;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("tolerance", &tolerance, "allowed deviation of a step from the mean step, relative")
+                 .In(Range{0, 0.5, false, true}));
+    a->Visit(schema::Nvp("resample", &resample, "linear: put jittered logs on a uniform grid of the mean step"));
+  }
   nlohmann::json ToJson() const;
 };
+
+struct LossOptions {
+  LossType type = LossType::kSquared;
+  double scale = 1;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("type", &type, "robust losses need solver ceres"));
+    a->Visit(schema::Nvp("scale", &scale, "residual size where the robust loss bends").In(Range::Positive()));
+  }
+};
+
+/// `rank` (dmd): absent (full), an integer r >= 1, an energy fraction in (0, 1), or "optimal".
+struct RankSpec {
+  enum class Type { kFull, kInteger, kEnergy, kOptimal };
+  Type type = Type::kFull;
+  int rank = 0;       ///< Type::kInteger
+  double energy = 1;  ///< Type::kEnergy
+  static void ReadFrom(ConfigNode& node, const std::string& key, RankSpec* value);
+  static Json ToJson(const RankSpec& value);
+  static Json JsonSchema();
+};
+using RankType = RankSpec::Type;
 
 struct CeresOptions {
   int max_iterations = 100;
@@ -87,37 +160,66 @@ struct CeresOptions {
   /// 1e5 squared residuals: tighter values make Levenberg–Marquardt reject round-off-sized steps
   /// at the optimum ("consecutive invalid steps") instead of stopping.
   double function_tolerance = 1e-12;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using schema::Nvp;
+    a->Visit(Nvp("max_iterations", &max_iterations, "Levenberg–Marquardt iterations per row")
+                 .In(Range{1, Range{}.hi, false, false}));
+    a->Visit(Nvp("linear_solver", &linear_solver, "Ceres' linear solver")
+                 .OneOf({"dense_qr", "dense_normal_cholesky", "sparse_normal_cholesky"}));
+    a->Visit(Nvp("num_threads", &num_threads, "threads per row's solve").In(Range{1, Range{}.hi, false, false}));
+    a->Visit(Nvp("function_tolerance", &function_tolerance, "relative cost change that ends a row's solve")
+                 .In(Range::Open(0, 1)));
+  }
 };
 
 struct IdentifyConfig {
+  std::string schema_uri;
   std::optional<std::vector<std::string>> state, input;
   Method method = Method::kEdmdc;
-  nlohmann::json dictionary = nlohmann::json::array({{{"type", "identity"}}});
-  RegularizationType regularization = RegularizationType::kRidge;
-  double lambda = 0;                    ///< per sample (see the header)
-  std::optional<double> lambda_absolute;  ///< on the summed problem; replaces lambda when set
-  double threshold = 0;      ///< stls only
-  int stls_iterations = 10;  ///< stls only
+  DictionaryList dictionary{{DictionarySpec{IdentitySpec{}}}};
+  Regularization regularization;
   SolverType solver = SolverType::kClosedForm;
-  Factorization factorization = Factorization::kAuto;
+  ClosedFormOptions closed_form;
   Scaling scale = Scaling::kNone;
   TimeOptions time;
-  LossType loss = LossType::kSquared;
-  double loss_scale = 1;
-  RankType rank_type = RankType::kFull;
-  int rank = 0;          ///< RankType::kInteger
-  double energy = 1;     ///< RankType::kEnergy
+  LossOptions loss;
+  RankSpec rank;
   std::uint64_t seed = 0;
   CeresOptions ceres;
   double max_memory_gib = 8;
-  std::string source = "config";  ///< for messages
+  std::string source = "config";  ///< for messages (not a key)
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using schema::Nvp;
+    a->Visit(Nvp("$schema", &schema_uri, "the JSON Schema of this file, for editors (ignored by koopctl)"));
+    a->Visit(Nvp("state", &state, "state columns, in order; absent: q1, q2, dq1, dq2"));
+    a->Visit(Nvp("input", &input, "input columns, may be []; absent: tau1, tau2 (none for edmd)"));
+    a->Visit(Nvp("method", &method, "dmd: identity lift, SVD rank; edmd: dictionary, no input; edmdc: with inputs"));
+    a->Visit(Nvp("dictionary", &dictionary, "lifts concatenated in order"));
+    a->Visit(Nvp("regularization", &regularization, "the penalty on [A B]"));
+    a->Visit(Nvp("solver", &solver, "closed_form (exact least squares) or ceres (robust losses)"));
+    a->Visit(Nvp("closed_form", &closed_form, "options of the closed-form solver"));
+    a->Visit(Nvp("scale", &scale, "standardize: divide each regressor by its std before the solve"));
+    a->Visit(Nvp("time", &time, "timestamp checks and resampling"));
+    a->Visit(Nvp("loss", &loss, "ceres: the loss of each residual"));
+    a->Visit(Nvp("rank", &rank, "dmd: an integer, an energy fraction in (0, 1) or \"optimal\"; absent: full"));
+    // Doubles carry integers exactly to 2^53; a larger seed would be rounded.
+    a->Visit(Nvp("seed", &seed, "seeds everything random (k-means)").In(Range::Closed(0, 9007199254740992.0)));
+    a->Visit(Nvp("ceres", &ceres, "options of the ceres solver"));
+    a->Visit(Nvp("max_memory_gib", &max_memory_gib, "refuse data whose regressor matrix needs more").In(Range::Positive()));
+  }
 
   /// λ on the summed problem Σ_k |...|² + λ_abs |W|² for N snapshot pairs.
-  double AbsoluteLambda(long pairs) const { return lambda_absolute ? *lambda_absolute : lambda * static_cast<double>(pairs); }
-  /// Throws InputError naming `source`, the key and the bad value.
+  double AbsoluteLambda(long pairs) const {
+    return regularization.lambda_absolute ? *regularization.lambda_absolute
+                                          : regularization.lambda * static_cast<double>(pairs);
+  }
+  /// The checks across keys; throws InputError naming `source`, the key and the bad value.
   void Validate() const;
-  static IdentifyConfig FromJson(const nlohmann::json& json, const std::string& source);
-  nlohmann::json ToJson() const;
+  static IdentifyConfig FromJson(const Json& json, const std::string& source);
+  Json ToJson() const { return schema::Write(*this); }
 };
 
 }  // namespace koopctl::koopman

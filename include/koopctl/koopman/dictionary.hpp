@@ -13,7 +13,7 @@
 //  - An input-lifted dictionary (input_dim() = m > 0, type `input_product`) also reads u (size m);
 //    its features are bilinear ψ(x) u and go into the input features φ of a model, not into the lift.
 //  - Lift writes exactly size() finite values for finite input; names() has size() entries.
-//  - ToJson() is a spec that MakeDictionary() turns back into a dictionary whose Lift is bit-for-bit
+//  - Spec() is a spec that MakeDictionary() turns back into a dictionary whose Lift is bit-for-bit
 //    the same *without data*: fitted quantities (k-means centers, Hermite scalings) are stored in it.
 //  - StateIndex(i) is the position in the lift that equals x_k[i] exactly, or -1. A model uses it to
 //    make its output matrix C an exact selection.
@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "koopctl/core/types.hpp"
+#include "koopctl/koopman/dictionary_spec.hpp"
 
 namespace koopctl::koopman {
 
@@ -45,7 +46,9 @@ class Dictionary {
   /// A readable name per lifted function, e.g. "q1^2*dq2", "rbf3(...)", "sin(q1+q2)".
   virtual std::vector<std::string> names() const = 0;
   /// The spec that rebuilds this dictionary exactly (see the contract above).
-  virtual nlohmann::json ToJson() const = 0;
+  virtual DictionarySpec Spec() const = 0;
+  /// Spec() as JSON.
+  nlohmann::json ToJson() const;
   /// Index in the lift equal to x_k[i], or -1.
   virtual int StateIndex(int /*i*/) const { return -1; }
 
@@ -73,11 +76,11 @@ struct DictionaryContext {
   std::string where;
 };
 
-/// Builds one dictionary from its spec {"type": ..., ...}. Throws InputError naming the key and
-/// the bad value (an unknown type lists the known ones).
-std::unique_ptr<Dictionary> MakeDictionary(const nlohmann::json& spec, const DictionaryContext& context);
+/// Builds one dictionary from its spec (read and range-checked by DictionarySpec::Read). Throws
+/// InputError at context.where for what needs the context: state names, data, sizes.
+std::unique_ptr<Dictionary> MakeDictionary(const DictionarySpec& spec, const DictionaryContext& context);
 
-/// Every registered type, in the factory's order.
+/// Every registered type, in the registry's order (DictionaryVariant).
 std::vector<std::string> DictionaryTypes();
 
 }  // namespace koopctl::koopman

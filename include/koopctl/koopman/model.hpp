@@ -21,20 +21,65 @@
 #include <string>
 #include <vector>
 
+#include "koopctl/core/schema_eigen.hpp"
 #include "koopctl/core/types.hpp"
+#include "koopctl/koopman/config.hpp"
 #include "koopctl/koopman/dictionary.hpp"
 
 namespace koopctl::koopman {
 
 class ConcatenatedDictionary;
 
+/// A model file as declared (the schema of kind `model`; a contract, DESIGN.md "Model JSON").
+/// KoopmanModel reads and writes through it. The keys marked "written for readers" are derived
+/// from the others; a loaded model recomputes them.
+struct ModelFile {
+  Method method = Method::kEdmdc;
+  double dt = 0;
+  std::vector<std::string> state_names, input_names;
+  long delay = 0;
+  DictionarySpec dictionary;
+  std::vector<std::string> lifted_names, feature_names;
+  schema::Matrix A, B, C;
+  Json eigenvalues = Json::array();
+  Json fit = Json::object();
+  Json generator;
+  std::optional<std::string> generator_reason;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using schema::Nvp;
+    a->Visit(Nvp("method", &method, "the method that identified the model").Required());
+    a->Visit(Nvp("dt", &dt, "sample time [s]").In(Range::Positive()).Required());
+    a->Visit(Nvp("state_names", &state_names, "the state x, in order").Required());
+    a->Visit(Nvp("input_names", &input_names, "the input u, in order"));
+    a->Visit(Nvp("delay", &delay, "lags of the delay dictionary (written for readers)").In(Range::NonNegative()));
+    a->Visit(Nvp("dictionary", &dictionary, "the lift ψ with its fitted values: rebuilt without data").Required());
+    a->Visit(Nvp("lifted_names", &lifted_names, "a name per lifted function (written for readers)"));
+    a->Visit(Nvp("feature_names", &feature_names, "a name per input feature φ (written for readers)"));
+    a->Visit(Nvp("A", &A, "z+ = A z + B φ: p x p, rows").Required());
+    a->Visit(Nvp("B", &B, "p x q, rows (p empty rows without input)").Required());
+    a->Visit(Nvp("C", &C, "x = C z: n x p, rows").Required());
+    a->Visit(Nvp("eigenvalues", &eigenvalues, "of A, [re, im], by modulus (written for readers)")
+                 .Schema(R"({"type": "array", "items": {"type": "array", "items": {"type": "number"},
+                                                      "minItems": 2, "maxItems": 2}})"));
+    a->Visit(Nvp("fit", &fit, "how the model was fitted: diagnostics, provenance, the config")
+                 .Schema(R"({"type": "object"})"));
+    a->Visit(Nvp("generator", &generator, "{\"F\", \"G\"}: the continuous-time generator, or null (written for readers)")
+                 .Schema(R"({"oneOf": [{"type": "null"},
+                                      {"type": "object", "required": ["F", "G"], "additionalProperties": false,
+                                       "properties": {"F": {"type": "array"}, "G": {"type": "array"}}}]})"));
+    a->Visit(Nvp("generator_reason", &generator_reason, "why there is no generator (written for readers)"));
+  }
+};
+
 class KoopmanModel {
  public:
   /// Builds a model from a *fitted* dictionary spec (a list of specs or a concatenation whose
   /// fitted values are present: no data is consulted). Throws InputError on a bad spec or sizes.
-  KoopmanModel(std::string method, double dt, std::vector<std::string> state_names,
-               std::vector<std::string> input_names, const nlohmann::json& dictionary_spec, MatrixX A, MatrixX B,
-               MatrixX C, nlohmann::json fit = nlohmann::json::object(), const std::string& source = "model");
+  KoopmanModel(Method method, double dt, std::vector<std::string> state_names, std::vector<std::string> input_names,
+               const DictionaryList& dictionary, MatrixX A, MatrixX B, MatrixX C,
+               nlohmann::json fit = nlohmann::json::object(), const std::string& source = "model");
 
   VectorX Lift(const VectorX& x_aug) const;                        ///< size p
   VectorX InputFeatures(const VectorX& x, const VectorX& u) const;  ///< size q; reads x_k = x.head(n)
@@ -50,10 +95,12 @@ class KoopmanModel {
   /// x̃ from the last delay() + 1 rows of `history` (rows = samples, oldest first, n columns).
   VectorX AugmentState(const MatrixX& history) const;
 
+  /// The model file (ModelFile's keys; sorted, as nlohmann::json orders them).
   nlohmann::json ToJson() const;
-  static KoopmanModel FromJson(const nlohmann::json& json, const std::string& source);
+  /// Reads a model file; throws InputError "source: key: what (expected ...)".
+  static KoopmanModel FromJson(const Json& json, const std::string& source);
 
-  const std::string& method() const { return method_; }
+  std::string method() const { return ToString(method_); }
   double dt() const { return dt_; }
   int state_dim() const { return static_cast<int>(state_names_.size()); }
   int input_dim() const { return static_cast<int>(input_names_.size()); }
@@ -77,15 +124,15 @@ class KoopmanModel {
   const MatrixX& G() const { return G_; }
   const std::string& generator_reason() const { return generator_reason_; }
   const nlohmann::json& fit() const { return fit_; }
-  const nlohmann::json& dictionary_spec() const { return dictionary_spec_; }
+  const DictionaryList& dictionary() const { return dictionary_; }
 
  private:
   void ComputeSpectrumAndGenerator();
 
-  std::string method_;
+  Method method_;
   double dt_;
   std::vector<std::string> state_names_, input_names_;
-  nlohmann::json dictionary_spec_;
+  DictionaryList dictionary_;
   std::shared_ptr<const ConcatenatedDictionary> lift_, input_lift_;
   int delay_ = 0;
   MatrixX A_, B_, C_;
@@ -96,9 +143,9 @@ class KoopmanModel {
   std::string generator_reason_;
 };
 
-/// Splits a spec (list or concatenation) into the state items and the input_product items, builds
-/// both without data. Used by the model and by Identify so both lift identically.
-void BuildModelDictionaries(const nlohmann::json& spec, const DictionaryContext& context,
+/// Splits a list of specs into the state items and the input_product items, builds both (fitting
+/// from context.data when given). Used by the model and by Identify so both lift identically.
+void BuildModelDictionaries(const DictionaryList& list, const DictionaryContext& context,
                             std::shared_ptr<const ConcatenatedDictionary>* lift,
                             std::shared_ptr<const ConcatenatedDictionary>* input_lift);
 

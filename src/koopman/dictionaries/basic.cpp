@@ -14,13 +14,11 @@ void ConstantDictionary::DoLift(const double*, const double*, double* out) const
 
 namespace internal {
 
-std::unique_ptr<Dictionary> BuildIdentity(const nlohmann::json& spec, const DictionaryContext& context) {
-  CheckKeys(spec, {"type"}, context.where);
+std::unique_ptr<Dictionary> Build(const IdentitySpec&, const DictionaryContext& context) {
   return std::make_unique<IdentityDictionary>(context.state_names);
 }
 
-std::unique_ptr<Dictionary> BuildConstant(const nlohmann::json& spec, const DictionaryContext& context) {
-  CheckKeys(spec, {"type"}, context.where);
+std::unique_ptr<Dictionary> Build(const ConstantSpec&, const DictionaryContext& context) {
   return std::make_unique<ConstantDictionary>(static_cast<int>(context.state_names.size()));
 }
 

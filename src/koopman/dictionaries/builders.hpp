@@ -1,32 +1,33 @@
 #pragma once
-// Internal: one builder per dictionary type, each defined beside its implementation and listed
-// once in the factory (src/koopman/dictionary.cpp). A builder validates the spec (unknown keys,
-// bad values) and, where the spec lacks fitted values, fits them from context.data.
+// Internal: one builder per dictionary type, each defined beside its implementation and chosen by
+// the spec's alternative (DictionaryVariant is the registry; MakeDictionary visits it). The spec
+// is already read and range-checked; a builder checks what needs the context (state names,
+// sizes, data) and, where the spec lacks fitted values, fits them from context.data.
 
 #include <memory>
 
 #include "koopctl/koopman/dictionary.hpp"
-#include "../json_util.hpp"
 
 namespace koopctl::koopman::internal {
 
-using Builder = std::unique_ptr<Dictionary> (*)(const nlohmann::json& spec, const DictionaryContext& context);
+std::unique_ptr<Dictionary> Build(const IdentitySpec&, const DictionaryContext&);
+std::unique_ptr<Dictionary> Build(const ConstantSpec&, const DictionaryContext&);
+std::unique_ptr<Dictionary> Build(const MonomialsSpec&, const DictionaryContext&);
+std::unique_ptr<Dictionary> Build(const HermiteSpec&, const DictionaryContext&);
+std::unique_ptr<Dictionary> Build(const RbfSpec&, const DictionaryContext&);
+std::unique_ptr<Dictionary> Build(const TrigSpec&, const DictionaryContext&);
+std::unique_ptr<Dictionary> Build(const DelaySpec&, const DictionaryContext&);
+std::unique_ptr<Dictionary> Build(const InputProductSpec&, const DictionaryContext&);
+std::unique_ptr<Dictionary> Build(const ConcatenationSpec&, const DictionaryContext&);
 
-std::unique_ptr<Dictionary> BuildIdentity(const nlohmann::json&, const DictionaryContext&);
-std::unique_ptr<Dictionary> BuildConstant(const nlohmann::json&, const DictionaryContext&);
-std::unique_ptr<Dictionary> BuildMonomials(const nlohmann::json&, const DictionaryContext&);
-std::unique_ptr<Dictionary> BuildHermite(const nlohmann::json&, const DictionaryContext&);
-std::unique_ptr<Dictionary> BuildRbf(const nlohmann::json&, const DictionaryContext&);
-std::unique_ptr<Dictionary> BuildTrig(const nlohmann::json&, const DictionaryContext&);
-std::unique_ptr<Dictionary> BuildDelay(const nlohmann::json&, const DictionaryContext&);
-std::unique_ptr<Dictionary> BuildInputProduct(const nlohmann::json&, const DictionaryContext&);
-std::unique_ptr<Dictionary> BuildConcatenation(const nlohmann::json&, const DictionaryContext&);
+/// Builds a concatenation from a list of specs (context.where names the list).
+std::unique_ptr<class ConcatenatedDictionary> BuildList(const DictionaryList& list, const DictionaryContext& context);
 
-/// Builds a concatenation from a list of specs (where = "<source>: dictionary").
-std::unique_ptr<class ConcatenatedDictionary> BuildList(const nlohmann::json& list, const DictionaryContext& context);
+/// "where.key" for messages (`where` already carries the source).
+inline std::string Join(const std::string& where, const std::string& key) { return where + "." + key; }
 
 /// Resolves a state reference (a name from context.state_names or an index) for messages at `where`.
-int ResolveState(const nlohmann::json& ref, const DictionaryContext& context, const std::string& where);
+int ResolveState(const Json& ref, const DictionaryContext& context, const std::string& where);
 
 /// All samples of all episodes stacked (rows), for fitting scalings and centers. Throws InputError
 /// naming `where` if there is no data (a saved spec must carry its fitted values).

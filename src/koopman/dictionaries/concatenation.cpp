@@ -27,10 +27,10 @@ std::vector<std::string> ConcatenatedDictionary::names() const {
   return out;
 }
 
-nlohmann::json ConcatenatedDictionary::ToJson() const {
-  nlohmann::json items = nlohmann::json::array();
-  for (const auto& item : items_) items.push_back(item->ToJson());
-  return {{"type", "concatenation"}, {"items", items}};
+DictionarySpec ConcatenatedDictionary::Spec() const {
+  ConcatenationSpec spec;
+  for (const auto& item : items_) spec.items.items.push_back(item->Spec());
+  return {spec};
 }
 
 int ConcatenatedDictionary::StateIndex(int i) const {
@@ -52,26 +52,22 @@ void ConcatenatedDictionary::DoLift(const double* x, const double* u, double* ou
 
 namespace internal {
 
-std::unique_ptr<ConcatenatedDictionary> BuildList(const nlohmann::json& list, const DictionaryContext& context) {
-  KOOPCTL_THROW_UNLESS(list.is_array(), context.where << ": expected a list of dictionary specs, got "
-                                                      << list.dump().substr(0, 120));
+std::unique_ptr<ConcatenatedDictionary> BuildList(const DictionaryList& list, const DictionaryContext& context) {
   std::vector<std::shared_ptr<const Dictionary>> items;
-  for (size_t i = 0; i < list.size(); ++i) {
+  for (size_t i = 0; i < list.items.size(); ++i) {
     DictionaryContext item_context = context;
     item_context.where = context.where + "[" + std::to_string(i) + "]";
     // Each item gets its own seed stream so that adding an item does not change another's k-means.
     item_context.seed = SubSeed(context.seed, i);
-    items.push_back(MakeDictionary(list[i], item_context));
+    items.push_back(MakeDictionary(list.items[i], item_context));
   }
   return std::make_unique<ConcatenatedDictionary>(static_cast<int>(context.state_names.size()), std::move(items));
 }
 
-std::unique_ptr<Dictionary> BuildConcatenation(const nlohmann::json& spec, const DictionaryContext& context) {
-  CheckKeys(spec, {"type", "items"}, context.where);
-  KOOPCTL_THROW_UNLESS(spec.contains("items"), Join(context.where, "items") << ": missing");
+std::unique_ptr<Dictionary> Build(const ConcatenationSpec& spec, const DictionaryContext& context) {
   DictionaryContext inner = context;
   inner.where = Join(context.where, "items");
-  return BuildList(spec.at("items"), inner);
+  return BuildList(spec.items, inner);
 }
 
 }  // namespace internal

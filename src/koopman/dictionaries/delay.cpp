@@ -26,12 +26,8 @@ void DelayDictionary::DoLift(const double* x, const double*, double* out) const 
 
 namespace internal {
 
-std::unique_ptr<Dictionary> BuildDelay(const nlohmann::json& spec, const DictionaryContext& context) {
-  CheckKeys(spec, {"type", "lags"}, context.where);
-  const int lags = GetInt(spec, "lags", context.where);
-  KOOPCTL_THROW_UNLESS(lags >= 1 && lags <= 1000,
-                       Join(context.where, "lags") << ": expected an integer in [1, 1000], got " << lags);
-  return std::make_unique<DelayDictionary>(context.state_names, lags);
+std::unique_ptr<Dictionary> Build(const DelaySpec& spec, const DictionaryContext& context) {
+  return std::make_unique<DelayDictionary>(context.state_names, spec.lags);
 }
 
 }  // namespace internal

@@ -20,8 +20,10 @@ std::vector<std::string> InputProductDictionary::names() const {
   return out;
 }
 
-nlohmann::json InputProductDictionary::ToJson() const {
-  return {{"type", "input_product"}, {"dictionary", inner_->ToJson().at("items")}};
+DictionarySpec InputProductDictionary::Spec() const {
+  InputProductSpec spec;
+  spec.dictionary = std::get<ConcatenationSpec>(inner_->Spec().value).items;
+  return {spec};
 }
 
 void InputProductDictionary::DoLift(const double* x, const double* u, double* out) const {
@@ -36,14 +38,12 @@ void InputProductDictionary::DoLift(const double* x, const double* u, double* ou
 
 namespace internal {
 
-std::unique_ptr<Dictionary> BuildInputProduct(const nlohmann::json& spec, const DictionaryContext& context) {
-  CheckKeys(spec, {"type", "dictionary"}, context.where);
+std::unique_ptr<Dictionary> Build(const InputProductSpec& spec, const DictionaryContext& context) {
   KOOPCTL_THROW_UNLESS(!context.input_names.empty(),
                        Join(context.where, "type") << ": input_product needs inputs, but `input` is empty");
-  KOOPCTL_THROW_UNLESS(spec.contains("dictionary"), Join(context.where, "dictionary") << ": missing");
   DictionaryContext inner_context = context;
   inner_context.where = Join(context.where, "dictionary");
-  auto inner = BuildList(spec.at("dictionary"), inner_context);
+  auto inner = BuildList(spec.dictionary, inner_context);
   KOOPCTL_THROW_UNLESS(inner->size() > 0, Join(context.where, "dictionary") << ": expected a non-empty list");
   KOOPCTL_THROW_UNLESS(inner->delay() == 0 && inner->input_dim() == 0,
                        Join(context.where, "dictionary")

@@ -112,9 +112,12 @@ std::vector<std::string> HermiteDictionary::names() const {
   return out;
 }
 
-nlohmann::json HermiteDictionary::ToJson() const {
-  return {{"type", "hermite"}, {"degree", degree_}, {"mean", internal::VectorToJson(mean_)},
-          {"std", internal::VectorToJson(std_)}};
+DictionarySpec HermiteDictionary::Spec() const {
+  HermiteSpec spec;
+  spec.degree = degree_;
+  spec.mean = std::vector<double>(mean_.begin(), mean_.end());
+  spec.stddev = std::vector<double>(std_.begin(), std_.end());
+  return {spec};
 }
 
 void HermiteDictionary::DoLift(const double* x, const double*, double* out) const {
@@ -139,10 +142,8 @@ void HermiteDictionary::DoLift(const double* x, const double*, double* out) cons
 namespace internal {
 namespace {
 
-int Degree(const nlohmann::json& spec, const DictionaryContext& context) {
-  const int degree = GetInt(spec, "degree", context.where);
-  KOOPCTL_THROW_UNLESS(degree >= 1 && degree <= 50,
-                       Join(context.where, "degree") << ": expected an integer in [1, 50], got " << degree);
+// The range is the spec's; the count depends on the number of states.
+int Degree(int degree, const DictionaryContext& context) {
   const double count = CountMultiIndices(static_cast<int>(context.state_names.size()), degree);
   KOOPCTL_THROW_UNLESS(count <= kMaxFunctions, Join(context.where, "degree")
                                                    << ": degree " << degree << " of " << context.state_names.size()
@@ -153,22 +154,17 @@ int Degree(const nlohmann::json& spec, const DictionaryContext& context) {
 
 }  // namespace
 
-std::unique_ptr<Dictionary> BuildMonomials(const nlohmann::json& spec, const DictionaryContext& context) {
-  CheckKeys(spec, {"type", "degree"}, context.where);
-  return std::make_unique<MonomialDictionary>(context.state_names, Degree(spec, context));
+std::unique_ptr<Dictionary> Build(const MonomialsSpec& spec, const DictionaryContext& context) {
+  return std::make_unique<MonomialDictionary>(context.state_names, Degree(spec.degree, context));
 }
 
-std::unique_ptr<Dictionary> BuildHermite(const nlohmann::json& spec, const DictionaryContext& context) {
-  CheckKeys(spec, {"type", "degree", "mean", "std"}, context.where);
-  const int degree = Degree(spec, context);
+std::unique_ptr<Dictionary> Build(const HermiteSpec& spec, const DictionaryContext& context) {
+  const int degree = Degree(spec.degree, context);
   const long n = static_cast<long>(context.state_names.size());
   VectorX mean, std;
-  KOOPCTL_THROW_UNLESS(spec.contains("mean") == spec.contains("std"),
-                       Join(context.where, spec.contains("mean") ? "std" : "mean")
-                           << ": give both mean and std, or neither (then they are fitted)");
-  if (spec.contains("mean")) {
-    mean = VectorFromJson(spec.at("mean"), Join(context.where, "mean"));
-    std = VectorFromJson(spec.at("std"), Join(context.where, "std"));
+  if (spec.mean && spec.stddev) {  // both or neither: HermiteSpec::Validate
+    mean = Eigen::Map<const VectorX>(spec.mean->data(), static_cast<Eigen::Index>(spec.mean->size()));
+    std = Eigen::Map<const VectorX>(spec.stddev->data(), static_cast<Eigen::Index>(spec.stddev->size()));
   } else {
     const MatrixX all = StackedData(context, context.where, "mean/std");
     mean = all.colwise().mean().transpose();
@@ -181,9 +177,8 @@ std::unique_ptr<Dictionary> BuildHermite(const nlohmann::json& spec, const Dicti
   }
   KOOPCTL_THROW_UNLESS(mean.size() == n, Join(context.where, "mean") << ": expected " << n << " numbers, got "
                                                                      << mean.size());
-  KOOPCTL_THROW_UNLESS(std.size() == n && (std.array() > 0).all(),
-                       Join(context.where, "std") << ": expected " << n << " positive numbers, got "
-                                                  << spec.value("std", nlohmann::json()).dump());
+  KOOPCTL_THROW_UNLESS(std.size() == n, Join(context.where, "std") << ": expected " << n << " numbers, got "
+                                                                   << std.size());
   return std::make_unique<HermiteDictionary>(context.state_names, degree, mean, std);
 }
 

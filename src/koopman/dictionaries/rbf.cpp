@@ -14,19 +14,10 @@ constexpr long kKMeansMaxSamples = 20000;
 /// SubSeed stream of the k-means subsample (k-means itself draws from the item's seed).
 constexpr std::uint64_t kSubsampleStream = 1;
 
-const char* KernelName(RbfKernel kernel) {
-  switch (kernel) {
-    case RbfKernel::kThinPlate: return "thin_plate";
-    case RbfKernel::kGaussian: return "gaussian";
-    case RbfKernel::kMultiquadric: return "multiquadric";
-  }
-  return "?";
-}
-
 }  // namespace
 
 RbfDictionary::RbfDictionary(std::vector<std::string> state_names, RbfKernel kernel, double width, MatrixX centers,
-                             nlohmann::json fitted_from)
+                             Json fitted_from)
     : state_names_(std::move(state_names)), kernel_(kernel), width_(width), centers_(std::move(centers)),
       centers_t_(centers_.transpose()), fitted_from_(std::move(fitted_from)) {
   KOOPCTL_DEMAND(centers_.cols() == state_dim() && width_ > 0);
@@ -38,11 +29,13 @@ std::vector<std::string> RbfDictionary::names() const {
   return out;
 }
 
-nlohmann::json RbfDictionary::ToJson() const {
-  nlohmann::json spec = {{"type", "rbf"}, {"kernel", KernelName(kernel_)}, {"width", width_},
-                         {"centers", internal::MatrixToJson(centers_)}};
-  if (!fitted_from_.is_null()) spec["fitted_from"] = fitted_from_;
-  return spec;
+DictionarySpec RbfDictionary::Spec() const {
+  RbfSpec spec;
+  spec.kernel = kernel_;
+  spec.width = width_;
+  spec.centers.points = centers_;
+  spec.fitted_from = fitted_from_;
+  return {spec};
 }
 
 void RbfDictionary::DoLift(const double* x, const double*, double* out) const {
@@ -103,25 +96,12 @@ MatrixX KMeans(const MatrixX& samples, int k, std::uint64_t seed, int max_iterat
 
 namespace internal {
 
-std::unique_ptr<Dictionary> BuildRbf(const nlohmann::json& spec, const DictionaryContext& context) {
+std::unique_ptr<Dictionary> Build(const RbfSpec& spec, const DictionaryContext& context) {
   const std::string& where = context.where;
-  CheckKeys(spec, {"type", "kernel", "width", "centers", "fitted_from"}, where);
-  const std::string kernel_name = spec.contains("kernel") ? GetString(spec, "kernel", where) : "thin_plate";
-  RbfKernel kernel;
-  if (kernel_name == "thin_plate") kernel = RbfKernel::kThinPlate;
-  else if (kernel_name == "gaussian") kernel = RbfKernel::kGaussian;
-  else if (kernel_name == "multiquadric") kernel = RbfKernel::kMultiquadric;
-  else KOOPCTL_THROW(Join(where, "kernel") << ": expected thin_plate, gaussian or multiquadric, got '" << kernel_name << "'");
-  const double width = spec.contains("width") ? GetNumber(spec, "width", where) : 1.0;
-  KOOPCTL_THROW_UNLESS(width > 0, Join(where, "width") << ": expected a positive number, got " << width);
-  KOOPCTL_THROW_UNLESS(spec.contains("centers"), Join(where, "centers") << ": missing (a list of points or {\"kmeans\": K})");
-  const auto& centers_spec = spec.at("centers");
   const long n = static_cast<long>(context.state_names.size());
-  if (centers_spec.is_object()) {
+  if (spec.centers.kmeans > 0) {
+    const int k = spec.centers.kmeans;
     const std::string ckey = Join(where, "centers");
-    CheckKeys(centers_spec, {"kmeans"}, ckey);
-    const int k = GetInt(centers_spec, "kmeans", ckey);
-    KOOPCTL_THROW_UNLESS(k >= 1 && k <= 100000, Join(ckey, "kmeans") << ": expected an integer in [1, 100000], got " << k);
     MatrixX all = StackedData(context, ckey, "k-means centers");
     KOOPCTL_THROW_UNLESS(all.rows() >= k, Join(ckey, "kmeans") << ": " << k << " centers from only " << all.rows() << " samples");
     if (all.rows() > kKMeansMaxSamples) {
@@ -133,16 +113,14 @@ std::unique_ptr<Dictionary> BuildRbf(const nlohmann::json& spec, const Dictionar
       all = std::move(sub);
     }
     MatrixX centers = KMeans(all, k, context.seed);
-    nlohmann::json fitted = {{"kmeans", k}, {"seed", context.seed}};
-    return std::make_unique<RbfDictionary>(context.state_names, kernel, width, std::move(centers), fitted);
+    const Json fitted = {{"kmeans", k}, {"seed", context.seed}};
+    return std::make_unique<RbfDictionary>(context.state_names, spec.kernel, spec.width, std::move(centers), fitted);
   }
-  MatrixX centers = MatrixFromJson(centers_spec, Join(where, "centers"), n);
+  const MatrixX& centers = spec.centers.points;
   KOOPCTL_THROW_UNLESS(centers.rows() >= 1 && centers.cols() == n,
                        Join(where, "centers") << ": expected a non-empty list of points with " << n
                                               << " coordinates, got " << centers.rows() << " x " << centers.cols());
-  KOOPCTL_THROW_UNLESS(centers.allFinite(), Join(where, "centers") << ": expected finite coordinates");
-  return std::make_unique<RbfDictionary>(context.state_names, kernel, width, std::move(centers),
-                                         spec.value("fitted_from", nlohmann::json()));
+  return std::make_unique<RbfDictionary>(context.state_names, spec.kernel, spec.width, centers, spec.fitted_from);
 }
 
 }  // namespace internal

@@ -25,10 +25,12 @@ std::vector<std::string> TrigDictionary::names() const {
   return out;
 }
 
-nlohmann::json TrigDictionary::ToJson() const {
-  nlohmann::json sums = nlohmann::json::array();
-  for (const auto& [a, b] : sums_) sums.push_back({a, b});
-  return {{"type", "trig"}, {"of", of_}, {"sums", sums}};
+DictionarySpec TrigDictionary::Spec() const {
+  TrigSpec spec;
+  spec.of = of_;
+  spec.sums = Json::array();
+  for (const auto& [a, b] : sums_) spec.sums.push_back({a, b});
+  return {spec};
 }
 
 void TrigDictionary::DoLift(const double* x, const double*, double* out) const {
@@ -44,21 +46,20 @@ void TrigDictionary::DoLift(const double* x, const double*, double* out) const {
 
 namespace internal {
 
-std::unique_ptr<Dictionary> BuildTrig(const nlohmann::json& spec, const DictionaryContext& context) {
-  CheckKeys(spec, {"type", "of", "sums"}, context.where);
+std::unique_ptr<Dictionary> Build(const TrigSpec& spec, const DictionaryContext& context) {
   const std::string of_key = Join(context.where, "of");
   std::vector<int> of;
-  if (spec.contains("of")) {
-    KOOPCTL_THROW_UNLESS(spec.at("of").is_array(), of_key << ": expected a list of state names or indices, got "
-                                                          << spec.at("of").dump());
-    for (const auto& ref : spec.at("of")) of.push_back(ResolveState(ref, context, of_key));
+  if (!spec.of.is_null()) {
+    KOOPCTL_THROW_UNLESS(spec.of.is_array(), of_key << ": expected a list of state names or indices, got "
+                                                    << spec.of.dump());
+    for (const auto& ref : spec.of) of.push_back(ResolveState(ref, context, of_key));
   } else {
     for (size_t i = 0; i < context.state_names.size(); ++i) of.push_back(static_cast<int>(i));
   }
   std::vector<std::pair<int, int>> sums;
   const std::string sums_key = Join(context.where, "sums");
-  if (spec.contains("sums")) {
-    const auto& s = spec.at("sums");
+  if (!spec.sums.is_null()) {
+    const Json& s = spec.sums;
     if (s.is_string()) {
       KOOPCTL_THROW_UNLESS(s.get<std::string>() == "pairs",
                            sums_key << ": expected \"pairs\" or a list of [a, b], got " << s.dump());

@@ -14,7 +14,7 @@ class IdentityDictionary final : public Dictionary {
   int state_dim() const override { return static_cast<int>(names_.size()); }
   int size() const override { return state_dim(); }
   std::vector<std::string> names() const override { return names_; }
-  nlohmann::json ToJson() const override { return {{"type", "identity"}}; }
+  DictionarySpec Spec() const override { return {IdentitySpec{}}; }
   int StateIndex(int i) const override { return i; }
   void DoLift(const double* x, const double* u, double* out) const override;
 
@@ -29,7 +29,7 @@ class ConstantDictionary final : public Dictionary {
   int state_dim() const override { return state_dim_; }
   int size() const override { return 1; }
   std::vector<std::string> names() const override { return {"1"}; }
-  nlohmann::json ToJson() const override { return {{"type", "constant"}}; }
+  DictionarySpec Spec() const override { return {ConstantSpec{}}; }
   void DoLift(const double* x, const double* u, double* out) const override;
 
  private:

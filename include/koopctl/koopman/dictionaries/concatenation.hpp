@@ -18,7 +18,7 @@ class ConcatenatedDictionary final : public Dictionary {
   int input_dim() const override { return input_dim_; }
   int size() const override { return size_; }
   std::vector<std::string> names() const override;
-  nlohmann::json ToJson() const override;
+  DictionarySpec Spec() const override;
   int StateIndex(int i) const override;
   void DoLift(const double* x, const double* u, double* out) const override;
   const std::vector<std::shared_ptr<const Dictionary>>& items() const { return items_; }

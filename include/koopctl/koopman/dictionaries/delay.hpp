@@ -18,7 +18,7 @@ class DelayDictionary final : public Dictionary {
   int delay() const override { return lags_; }
   int size() const override { return state_dim() * lags_; }
   std::vector<std::string> names() const override;
-  nlohmann::json ToJson() const override { return {{"type", "delay"}, {"lags", lags_}}; }
+  DictionarySpec Spec() const override { return {DelaySpec{lags_}}; }
   void DoLift(const double* x, const double* u, double* out) const override;
 
  private:

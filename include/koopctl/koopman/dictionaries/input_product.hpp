@@ -19,7 +19,7 @@ class InputProductDictionary final : public Dictionary {
   int input_dim() const override { return static_cast<int>(input_names_.size()); }
   int size() const override { return inner_->size() * input_dim(); }
   std::vector<std::string> names() const override;
-  nlohmann::json ToJson() const override;
+  DictionarySpec Spec() const override;
   void DoLift(const double* x, const double* u, double* out) const override;
 
  private:

@@ -28,7 +28,7 @@ class MonomialDictionary final : public Dictionary {
   int state_dim() const override { return static_cast<int>(state_names_.size()); }
   int size() const override { return static_cast<int>(parent_.size()); }
   std::vector<std::string> names() const override;
-  nlohmann::json ToJson() const override { return {{"type", "monomials"}, {"degree", degree_}}; }
+  DictionarySpec Spec() const override { return {MonomialsSpec{degree_}}; }
   int StateIndex(int i) const override;
   void DoLift(const double* x, const double* u, double* out) const override;
 
@@ -48,7 +48,7 @@ class HermiteDictionary final : public Dictionary {
   int state_dim() const override { return static_cast<int>(state_names_.size()); }
   int size() const override { return static_cast<int>(alphas_.size()); }
   std::vector<std::string> names() const override;
-  nlohmann::json ToJson() const override;
+  DictionarySpec Spec() const override;
   void DoLift(const double* x, const double* u, double* out) const override;
 
  private:

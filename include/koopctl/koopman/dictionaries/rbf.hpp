@@ -14,18 +14,16 @@
 
 namespace koopctl::koopman {
 
-enum class RbfKernel { kThinPlate, kGaussian, kMultiquadric };
-
 class RbfDictionary final : public Dictionary {
  public:
   /// centers: K x n.
   RbfDictionary(std::vector<std::string> state_names, RbfKernel kernel, double width, MatrixX centers,
-                nlohmann::json fitted_from = nullptr);
+                Json fitted_from = nullptr);
   std::string type() const override { return "rbf"; }
   int state_dim() const override { return static_cast<int>(state_names_.size()); }
   int size() const override { return static_cast<int>(centers_.rows()); }
   std::vector<std::string> names() const override;
-  nlohmann::json ToJson() const override;
+  DictionarySpec Spec() const override;
   void DoLift(const double* x, const double* u, double* out) const override;
   const MatrixX& centers() const { return centers_; }
 
@@ -35,7 +33,7 @@ class RbfDictionary final : public Dictionary {
   double width_;
   MatrixX centers_;
   MatrixX centers_t_;  // n x K copy: one contiguous column per center for the hot loop
-  nlohmann::json fitted_from_;
+  Json fitted_from_;
 };
 
 /// Seeded k-means: K x n centers of the rows of `samples`. Deterministic for a given seed.

@@ -19,7 +19,7 @@ class TrigDictionary final : public Dictionary {
   int state_dim() const override { return static_cast<int>(state_names_.size()); }
   int size() const override { return 2 * static_cast<int>(of_.size() + sums_.size()); }
   std::vector<std::string> names() const override;
-  nlohmann::json ToJson() const override;
+  DictionarySpec Spec() const override;
   void DoLift(const double* x, const double* u, double* out) const override;
 
  private:
