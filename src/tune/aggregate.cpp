@@ -28,13 +28,25 @@ Aggregate Aggregate::FromJson(const Json& value, const std::string& where) {
   KOOPCTL_THROW(where << ": expected \"mean\", \"max\" or {\"cvar\": alpha}, got " << value.dump());
 }
 
-Json Aggregate::ToJson() const {
-  switch (kind) {
+void Aggregate::ReadFrom(ConfigNode& node, const std::string& key, Aggregate* value) {
+  if (const Json* raw = node.Optional(key)) *value = FromJson(*raw, node.Where(key));
+}
+
+Json Aggregate::ToJson(const Aggregate& value) {
+  switch (value.kind) {
     case Kind::kMean: return "mean";
     case Kind::kMax: return "max";
-    case Kind::kCvar: return {{"cvar", alpha}};
+    case Kind::kCvar: return {{"cvar", value.alpha}};
   }
   return nullptr;
+}
+
+Json Aggregate::JsonSchema() {
+  const Json cvar = {{"type", "object"},
+                     {"properties", {{"cvar", schema::NumberSchema(Range::Open(0, 1))}}},
+                     {"required", Json::array({"cvar"})},
+                     {"additionalProperties", false}};
+  return {{"oneOf", Json::array({Json{{"enum", Json::array({"mean", "max"})}}, cvar})}};
 }
 
 double Aggregate::Combine(std::span<const double> costs, std::span<const double> weights) const {

@@ -23,7 +23,7 @@ std::string Constraint::Label() const {
 
 Json Constraint::ToJson() const {
   Json j{{"metric", metric}, {"label", Label()}, {"joint", joint ? Json(*joint) : Json(nullptr)}, {"max", max}};
-  if (t) j["t"] = *t;
+  if (t) j["t"] = *t;  // only where it applies, as in the problem file
   return j;
 }
 
@@ -41,52 +41,32 @@ double Constraint::Value(const report::Metrics& m, bool diverged) const {
   return m.max_abs_error_after.at(*t)[j];
 }
 
-std::vector<Constraint> ReadConstraints(const Json* list, const std::string& source, const std::string& where) {
+void Constraint::Validate(const std::string& where) const {
+  if (metric == "max_abs_error_after") {
+    KOOPCTL_THROW_UNLESS(t.has_value(), where << ".t: missing; max_abs_error_after needs the time [s] from which "
+                                                 "the error counts");
+  } else {
+    KOOPCTL_THROW_UNLESS(!t, where << ".t: only max_abs_error_after takes a time");
+  }
+  KOOPCTL_THROW_UNLESS(metric != "diverged" || !joint,
+                       where << ".joint: diverged is one flag for the run, not per joint");
+}
+
+std::vector<Constraint> ExpandConstraints(const std::vector<Constraint>& listed, const std::string& where) {
   std::vector<Constraint> out;
-  if (list == nullptr || list->is_null()) return out;
-  KOOPCTL_THROW_UNLESS(list->is_array(), source << ": " << where << ": expected a list of {\"metric\", \"max\"}, got "
-                                                << list->dump());
-  for (size_t i = 0; i < list->size(); ++i) {
-    ConfigNode node((*list)[i], source, where + "[" + std::to_string(i) + "]");
-    Constraint c;
-    c.metric = node.String("metric", std::nullopt);
-    const auto& names = ConstraintMetrics();
-    if (std::find(names.begin(), names.end(), c.metric) == names.end()) {
-      std::string all;
-      for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
-      const std::string near = NearestWord(c.metric, names);
-      KOOPCTL_THROW(node.Where("metric") << ": unknown metric \"" << c.metric << "\""
-                                         << (near.empty() ? "" : " (did you mean \"" + near + "\"?)")
-                                         << "; supported: " << all);
-    }
-    c.max = node.Number("max", std::nullopt);
-    const bool needs_t = c.metric == "max_abs_error_after";
-    if (needs_t) {
-      c.t = node.Number("t", std::nullopt, Range::NonNegative());
-    } else {
-      KOOPCTL_THROW_UNLESS(!node.Has("t"), node.Where("t") << ": only max_abs_error_after takes a time");
-    }
-    std::optional<int> joint;
-    if (c.metric != "diverged") {
-      if (node.Has("joint")) joint = static_cast<int>(node.Integer("joint", std::nullopt, Range::Closed(0, 1)));
-    } else {
-      KOOPCTL_THROW_UNLESS(!node.Has("joint"), node.Where("joint") << ": diverged is one flag for the run, not per joint");
-    }
-    node.Finish();
-    if (c.metric == "diverged" || joint) {
-      c.joint = joint;
+  for (Constraint c : listed) {
+    if (c.metric == "diverged" || c.joint) {
       out.push_back(c);
-    } else {
-      for (int j = 0; j < 2; ++j) {
-        c.joint = j;
-        out.push_back(c);
-      }
+      continue;
+    }
+    for (int j = 0; j < 2; ++j) {
+      c.joint = j;
+      out.push_back(c);
     }
   }
   for (size_t a = 0; a < out.size(); ++a) {
     for (size_t b = 0; b < a; ++b) {
-      KOOPCTL_THROW_UNLESS(out[a].Label() != out[b].Label(),
-                           source << ": " << where << ": \"" << out[a].Label() << "\" is constrained twice");
+      KOOPCTL_THROW_UNLESS(out[a].Label() != out[b].Label(), where << ": \"" << out[a].Label() << "\" is constrained twice");
     }
   }
   return out;

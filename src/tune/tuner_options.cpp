@@ -57,29 +57,6 @@ void CheckAlgorithm(const std::string& algorithm, const std::string& where) {
                       << ", each also as \"AUGLAG:<name>\"");
 }
 
-std::vector<std::string> ReadAlgorithms(ConfigNode& node) {
-  const Json* value = node.Optional("algorithm");
-  if (value == nullptr) return {"LN_BOBYQA"};
-  const std::string where = node.Where("algorithm");
-  std::vector<std::string> chain;
-  if (value->is_string()) {
-    chain.push_back(value->get<std::string>());
-    CheckAlgorithm(chain.back(), where);
-    return chain;
-  }
-  KOOPCTL_THROW_UNLESS(value->is_array() && !value->empty(),
-                       where << ": expected an algorithm name or a non-empty chain [\"GN_DIRECT_L\", \"LN_BOBYQA\"], got "
-                             << value->dump());
-  for (size_t i = 0; i < value->size(); ++i) {
-    const Json& item = (*value)[i];
-    const std::string at = where + "[" + std::to_string(i) + "]";
-    KOOPCTL_THROW_UNLESS(item.is_string(), at << ": expected an algorithm name, got " << item.dump());
-    chain.push_back(item.get<std::string>());
-    CheckAlgorithm(chain.back(), at);
-  }
-  return chain;
-}
-
 }  // namespace
 
 void Parameter::Validate(const std::string& where) const {
@@ -111,38 +88,59 @@ bool TakesConstraints(const std::string& algorithm) {
   return algorithm != Inner(algorithm) || algorithm == "LN_COBYLA" || algorithm == "GN_ISRES";
 }
 
+void AlgorithmChain::ReadFrom(ConfigNode& node, const std::string& key, AlgorithmChain* value) {
+  const Json* raw = node.Optional(key);
+  if (raw == nullptr) return;
+  const std::string where = node.Where(key);
+  AlgorithmChain chain;
+  if (raw->is_string()) {
+    chain.push_back(raw->get<std::string>());
+    CheckAlgorithm(chain.back(), where);
+    *value = std::move(chain);
+    return;
+  }
+  KOOPCTL_THROW_UNLESS(raw->is_array() && !raw->empty(),
+                       where << ": expected an algorithm name or a non-empty chain [\"GN_DIRECT_L\", \"LN_BOBYQA\"], got "
+                             << raw->dump());
+  for (size_t i = 0; i < raw->size(); ++i) {
+    const Json& item = (*raw)[i];
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    KOOPCTL_THROW_UNLESS(item.is_string(), at << ": expected an algorithm name, got " << item.dump());
+    chain.push_back(item.get<std::string>());
+    CheckAlgorithm(chain.back(), at);
+  }
+  *value = std::move(chain);
+}
+
+Json AlgorithmChain::ToJson(const AlgorithmChain& value) {
+  return value.size() == 1 ? Json(value.front()) : Json(static_cast<const std::vector<std::string>&>(value));
+}
+
+Json AlgorithmChain::JsonSchema() {
+  std::vector<std::string> names = SupportedAlgorithms();
+  for (const auto& name : SupportedAlgorithms()) names.push_back(internal::kAuglagPrefix + name);
+  const Json one = {{"type", "string"}, {"enum", names}};
+  return {{"oneOf", Json::array({one, Json{{"type", "array"}, {"minItems", 1}, {"items", one}}})}};
+}
+
 TuningOptions TuningOptions::FromConfig(ConfigNode& node) {
   TuningOptions o;
   o.location = node.Location();
-  o.algorithms = ReadAlgorithms(node);
-  o.budget = node.Integer("budget", o.budget, Range::Closed(1, 1e7));
-  if (node.Has("budget_split")) o.budget_split = node.Numbers("budget_split", Range::Positive());
-  o.starts = node.Integer("starts", o.starts, Range::Closed(1, 1e4));
-  o.xtol_rel = node.Number("xtol_rel", o.xtol_rel, Range::NonNegative());
-  o.seed = static_cast<std::uint64_t>(node.Integer("seed", 0, Range::NonNegative()));
-  if (const Json* set = node.Optional("set")) {
-    KOOPCTL_THROW_UNLESS(set->is_array(), node.Where("set") << ": expected a list of \"path=value\" strings");
-    for (const auto& item : *set) {
-      KOOPCTL_THROW_UNLESS(item.is_string(), node.Where("set") << ": expected \"path=value\", got " << item.dump());
-      o.set.push_back(item.get<std::string>());
-    }
-  }
-  if (const Json* aggregate = node.Optional("aggregate")) o.aggregate = Aggregate::FromJson(*aggregate, node.Where("aggregate"));
-  o.constraints = ReadConstraints(node.Optional("constraints"), node.source(),
-                                  (node.path().empty() ? "" : node.path() + ".") + "constraints");
-  const Json& list = node.Raw("parameters");
-  KOOPCTL_THROW_UNLESS(list.is_array() && !list.empty(),
-                       node.Where("parameters") << ": expected a non-empty list of {\"key\", \"lower\", \"upper\"}");
-  for (size_t i = 0; i < list.size(); ++i) {
-    ConfigNode item(list[i], node.source(), node.path() + ".parameters[" + std::to_string(i) + "]");
-    const auto p = schema::Read<Parameter>(item);
-    for (const auto& other : o.parameters) {
-      KOOPCTL_THROW_UNLESS(other.Label() != p.Label() && !(other.key == p.key && (!other.joint || !p.joint)),
-                           item.Where("key") << ": \"" << p.Label() << "\" overlaps \"" << other.Label() << "\"");
-    }
-    o.parameters.push_back(std::move(p));
-  }
+  schema::Reader reader(node);
+  o.Serialize(&reader);
   node.Finish();
+  KOOPCTL_THROW_UNLESS(!o.parameters.empty(),
+                       node.Where("parameters") << ": expected a non-empty list of {\"key\", \"lower\", \"upper\"}");
+  for (size_t i = 0; i < o.parameters.size(); ++i) {
+    const Parameter& p = o.parameters[i];
+    for (size_t k = 0; k < i; ++k) {
+      const Parameter& other = o.parameters[k];
+      KOOPCTL_THROW_UNLESS(other.Label() != p.Label() && !(other.key == p.key && (!other.joint || !p.joint)),
+                           node.Where("parameters") << "[" << i << "].key: \"" << p.Label() << "\" overlaps \""
+                                                    << other.Label() << "\"");
+    }
+  }
+  o.constraints = ExpandConstraints(o.constraints, node.Where("constraints"));
   o.Validate();
   return o;
 }
@@ -193,9 +191,7 @@ std::vector<long> TuningOptions::StageBudgets() const {
 Json TuningOptions::ToJson() const {
   bool stochastic = false;
   for (const auto& a : algorithms) stochastic = stochastic || IsStochastic(a) || starts > 1;
-  Json constraint_list = Json::array();
-  for (const auto& c : constraints) constraint_list.push_back(c.ToJson());
-  return {{"algorithm", algorithms.size() == 1 ? Json(algorithms.front()) : Json(algorithms)},
+  return {{"algorithm", AlgorithmChain::ToJson(algorithms)},
           {"budget", budget},
           {"budget_split", budget_split.empty() ? Json(nullptr) : Json(budget_split)},
           {"stage_budgets", StageBudgets()},
@@ -203,8 +199,16 @@ Json TuningOptions::ToJson() const {
           {"xtol_rel", xtol_rel},
           {"seed", seed},
           {"stochastic", stochastic},
-          {"aggregate", aggregate.ToJson()},
+          {"aggregate", Aggregate::ToJson(aggregate)},
           {"set", set}};
+}
+
+Json TuningSchema() {
+  const Json block = schema::ObjectSchema<TuningOptions>();
+  const Json by_controller = {{"type", "object"},
+                              {"description", "blocks by controller name (tuning.pid, tuning.fosmc, ...)"},
+                              {"additionalProperties", block}};
+  return {{"oneOf", Json::array({block, by_controller})}};
 }
 
 }  // namespace koopctl::tune

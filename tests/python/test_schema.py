@@ -46,6 +46,12 @@ def collect_blocks():
     return out
 
 
+def tuning_blocks():
+    """The tuning blocks of the shipped problems."""
+    return [(f"{p.name}: tuning", json.loads(p.read_text())["tuning"]) for p in shipped("problem")
+            if "tuning" in json.loads(p.read_text())]
+
+
 def shipped(kind):
     if kind == "problem":
         return [p for p in sorted((SOURCE / "problems").glob("*.json")) if p.name not in NOT_PROBLEMS]
@@ -69,7 +75,8 @@ def test_committed_schema_is_the_generated_one(kind):
 
 @pytest.mark.parametrize("kind", KINDS)
 def test_shipped_files_validate(kind):
-    inputs = collect_blocks() if kind == "collect" else [(p.name, json.loads(p.read_text())) for p in shipped(kind)]
+    blocks = {"collect": collect_blocks, "tuning": tuning_blocks}
+    inputs = blocks[kind]() if kind in blocks else [(p.name, json.loads(p.read_text())) for p in shipped(kind)]
     assert inputs, kind
     v = validator(kind)
     for name, value in inputs:
@@ -115,6 +122,49 @@ def test_schema_refuses_what_koopctl_refuses(case):
     bad = mutated(BAD[case])
     assert list(v.iter_errors(bad)), f"the schema accepts {case}"
     refused, stderr = refused_by_koopctl(bad)
+    assert refused, stderr
+
+
+def tune_robust():
+    p = json.loads((SOURCE / "problems/tune_robust.json").read_text())
+    p["simulation"]["t_final"] = 0.01  # see mutated()
+    p["tuning"]["fosmc"]["budget"] = 1
+    return p
+
+
+def refused_by_tune(problem):
+    with tempfile.TemporaryDirectory(prefix="koopctl_schema_") as d:
+        path = Path(d) / "p.json"
+        path.write_text(json.dumps(problem))
+        r = subprocess.run([BINARY, "tune", path, "--controller", "fosmc", "--out", Path(d) / "out"],
+                           capture_output=True, text=True)
+        return r.returncode == 2 and not (Path(d) / "out").exists(), r.stderr
+
+
+# Edits of tune_robust.json's fosmc tuning block and its scenarios, which only `tune` reads.
+BAD_TUNING = {
+    "unknown_key": lambda p: p["tuning"]["fosmc"].update({"budjet": 3}),
+    "string_for_number": lambda p: p["tuning"]["fosmc"].update({"xtol_rel": "1e-4"}),
+    "unknown_algorithm": lambda p: p["tuning"]["fosmc"].update({"algorithm": "LN_COBYLAA"}),
+    "unknown_metric": lambda p: p["tuning"]["fosmc"]["constraints"][0].update({"metric": "saturation_tme"}),
+    "bad_aggregate": lambda p: p["tuning"]["fosmc"].update({"aggregate": "worst"}),
+    "scenario_unknown_key": lambda p: p["scenarios"].update({"list": [{"name": "nominal", "wieght": 1}]}),
+    "sample_count_string": lambda p: p["scenarios"]["sample"].update({"count": "8"}),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_TUNING))
+def test_tuning_schema_refuses_what_tune_refuses(case):
+    problem_schema, tuning_schema = validator("problem"), validator("tuning")
+    good = tune_robust()
+    assert not list(problem_schema.iter_errors(good))
+    assert not list(tuning_schema.iter_errors(good["tuning"]))
+    bad = tune_robust()
+    BAD_TUNING[case](bad)
+    assert list(problem_schema.iter_errors(bad)), f"the problem schema accepts {case}"
+    if bad["tuning"] != good["tuning"]:
+        assert list(tuning_schema.iter_errors(bad["tuning"])), f"the tuning schema accepts {case}"
+    refused, stderr = refused_by_tune(bad)
     assert refused, stderr
 
 

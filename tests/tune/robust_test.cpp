@@ -11,6 +11,7 @@
 #include "koopctl/tune/aggregate.hpp"
 #include "koopctl/tune/constraints.hpp"
 #include "koopctl/tune/scenarios.hpp"
+#include "koopctl/tune/tuner.hpp"
 
 namespace koopctl::tune {
 namespace {
@@ -23,6 +24,14 @@ std::string Message(F&& f) {
     return e.what();
   }
   return "accepted";
+}
+
+// A constraint list as a tuning block reads it (COBYLA takes constraints).
+std::vector<Constraint> ReadConstraints(const std::string& list) {
+  const Json block = Json::parse(R"({"algorithm": "LN_COBYLA", "parameters": [{"key": "kp", "lower": 1, "upper": 2}],
+                                     "constraints": )" + list + "}");
+  ConfigNode node(block, "f.json", "tuning.pid");
+  return TuningOptions::FromConfig(node).constraints;
 }
 
 TEST(Aggregate, MeanMaxAndCvarOfAKnownSet) {
@@ -55,9 +64,8 @@ TEST(Aggregate, BadValuesNameTheKey) {
 }
 
 TEST(Constraints, PerJointEntriesExpandAndValuesComeFromTheMetrics) {
-  const Json list = Json::parse(R"([{"metric": "saturation_time", "max": 0.02},
+  const std::vector<Constraint> c = ReadConstraints(R"([{"metric": "saturation_time", "max": 0.02},
       {"metric": "max_abs_error_after", "t": 5, "max": 0.05, "joint": 1}, {"metric": "diverged", "max": 0}])");
-  const std::vector<Constraint> c = ReadConstraints(&list, "f.json", "tuning.pid.constraints");
   ASSERT_EQ(c.size(), 4u);
   EXPECT_EQ(c[0].Label(), "saturation_time[0]");
   EXPECT_EQ(c[1].Label(), "saturation_time[1]");
@@ -75,20 +83,20 @@ TEST(Constraints, PerJointEntriesExpandAndValuesComeFromTheMetrics) {
 
 TEST(Constraints, BadEntriesNameTheKey) {
   const auto read = [](const std::string& text) {
-    return Message([&] {
-      const Json list = Json::parse(text);
-      ReadConstraints(&list, "f.json", "tuning.pid.constraints");
-    });
+    return Message([&] { ReadConstraints(text); });
   };
   EXPECT_NE(read(R"([{"metric": "saturation_tme", "max": 0}])")
-                .find("f.json: tuning.pid.constraints[0].metric: unknown metric \"saturation_tme\" (did you mean "
-                      "\"saturation_time\"?)"),
+                .find("f.json: tuning.pid.constraints[0].metric: expected one of \"max_abs_commanded_torque\", "
+                      "\"max_abs_torque\", \"saturation_time\", \"max_abs_error\", \"max_abs_error_after\", "
+                      "\"diverged\", got \"saturation_tme\" (did you mean \"saturation_time\"?)"),
             std::string::npos);
   EXPECT_NE(read(R"([{"metric": "max_abs_error_after", "max": 0.1}])").find("constraints[0].t"), std::string::npos);
   EXPECT_NE(read(R"([{"metric": "saturation_time", "t": 3, "max": 0.1}])").find("only max_abs_error_after takes a time"),
             std::string::npos);
   EXPECT_NE(read(R"([{"metric": "saturation_time"}])").find("constraints[0].max"), std::string::npos);
   EXPECT_NE(read(R"([{"metric": "diverged", "max": 0}, {"metric": "diverged", "max": 1}])").find("constrained twice"),
+            std::string::npos);
+  EXPECT_NE(read(R"([{"metric": "diverged", "joint": 0, "max": 0}])").find("constraints[0].joint: diverged is one flag"),
             std::string::npos);
 }
 
@@ -135,6 +143,10 @@ TEST(Scenarios, BadBlocksNameTheKey) {
             std::string::npos);
   EXPECT_NE(read(R"({"lst": []})").find("scenarios.lst: unknown key (did you mean \"list\"?)"), std::string::npos);
   EXPECT_NE(read(R"([{"name": "a"}, {"name": "a"}])").find("duplicate scenario \"a\""), std::string::npos);
+  EXPECT_NE(read(R"([{"name": "a", "set": ["plant.m2"]}])").find("f.json: scenarios[0].set[0]: expected \"path=value\""),
+            std::string::npos);
+  EXPECT_NE(read(R"({"list": [{"name": "a", "weight": -1}]})").find("f.json: scenarios.list[0].weight"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -118,7 +118,9 @@ TEST(TuneCli, BadInputExitsTwoAndWritesNothing) {
       {"--controller pid --threads 0", "--threads"},
       {"--controller pid --set tuning.pid.algorithm=LN_COBYLA --set "
        "'tuning.pid.constraints=[{\"metric\":\"saturation_tme\",\"max\":0}]'",
-       "tuning.pid.constraints[0].metric: unknown metric \"saturation_tme\" (did you mean \"saturation_time\"?)"},
+       "tuning.pid.constraints[0].metric: expected one of \"max_abs_commanded_torque\", \"max_abs_torque\", "
+       "\"saturation_time\", \"max_abs_error\", \"max_abs_error_after\", \"diverged\", got \"saturation_tme\" "
+       "(did you mean \"saturation_time\"?)"},
       {"--controller pid --set 'tuning.pid.aggregate={\"cvar\":1.5}'",
        "tuning.pid.aggregate.cvar: expected alpha in (0, 1)"},
       {"--controller pid --set 'scenarios={\"sample\":{\"count\":3,\"seed\":1,\"ranges\":{\"plant.m2\":[1.6,0.8]}}}'",

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "koopctl/core/config.hpp"
+#include "koopctl/core/schema.hpp"
 
 namespace koopctl::tune {
 
@@ -27,7 +28,10 @@ struct Aggregate {
 
   /// Reads `value` ("mean", "max" or {"cvar": alpha}); InputError names `where`.
   static Aggregate FromJson(const Json& value, const std::string& where);
-  Json ToJson() const;
+  // The schema's Custom interface (core/schema.hpp): a value that is a string or an object.
+  static void ReadFrom(ConfigNode& node, const std::string& key, Aggregate* value);
+  static Json ToJson(const Aggregate& value);
+  static Json JsonSchema();
   /// The aggregate of `costs` under `weights` (same size, weights >= 0, not all zero).
   double Combine(std::span<const double> costs, std::span<const double> weights) const;
 };

@@ -17,30 +17,41 @@
 #include <vector>
 
 #include "koopctl/core/config.hpp"
+#include "koopctl/core/schema.hpp"
 #include "koopctl/report/metrics.hpp"
 
 namespace koopctl::tune {
 
+/// The supported metric names.
+const std::vector<std::string>& ConstraintMetrics();
+
 struct Constraint {
   std::string metric;
-  std::optional<int> joint;  ///< for a per-joint metric; always set after Expand()
+  std::optional<int> joint;  ///< for a per-joint metric; always set after ExpandConstraints()
   double max = 0;
   std::optional<double> t;   ///< max_abs_error_after only
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using schema::Nvp;
+    a->Visit(Nvp("metric", &metric, "the limited metric of every scenario's run").Required().OneOf(ConstraintMetrics()));
+    a->Visit(Nvp("joint", &joint, "0 or 1 for a per-joint metric; absent: one constraint per joint")
+                 .In(Range::Closed(0, 1)));
+    a->Visit(Nvp("max", &max, "the limit: the worst scenario's value must stay <= max").Required());
+    a->Visit(Nvp("t", &t, "max_abs_error_after only: samples from t [s] on").In(Range::NonNegative()));
+  }
+  /// A `t` exactly for max_abs_error_after, no `joint` for diverged; InputError names `where`.key.
+  void Validate(const std::string& where) const;
   /// "saturation_time[0]", "max_abs_error_after(5)[1]", "diverged".
   std::string Label() const;
+  /// As tune.json records it: the declared keys and the label.
   Json ToJson() const;
   /// The metric's value in one run.
   double Value(const report::Metrics& metrics, bool diverged) const;
 };
 
-/// The supported metric names.
-const std::vector<std::string>& ConstraintMetrics();
-
-/// Reads the `constraints` list (null or absent: none) and expands per-joint entries into one
-/// constraint per joint. InputError names `where`[i].key: an unknown metric (nearest suggested),
-/// a missing or non-finite max, a `t` given to a metric that takes none or missing from one that
-/// needs it.
-std::vector<Constraint> ReadConstraints(const Json* list, const std::string& source, const std::string& where);
+/// One constraint per joint for each per-joint entry without `joint`; InputError naming `where`
+/// when a constraint appears twice.
+std::vector<Constraint> ExpandConstraints(const std::vector<Constraint>& listed, const std::string& where);
 
 /// The times at which max_abs_error_after is needed (for report::MetricsAccumulator).
 std::vector<double> ErrorAfterTimes(const std::vector<Constraint>& constraints);

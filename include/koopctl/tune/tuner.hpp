@@ -73,18 +73,48 @@ struct Parameter {
   std::string Label() const;
 };
 
+/// The algorithm chain, one NLopt name per stage: a name or a non-empty list of names in the file.
+struct AlgorithmChain : std::vector<std::string> {
+  using std::vector<std::string>::vector;
+  AlgorithmChain() = default;
+  AlgorithmChain(std::vector<std::string> names) : std::vector<std::string>(std::move(names)) {}  // NOLINT: a chain is its names
+  // The schema's Custom interface (core/schema.hpp). Reading names the bad entry and suggests
+  // the nearest supported name; one stage is written back as a string.
+  static void ReadFrom(ConfigNode& node, const std::string& key, AlgorithmChain* value);
+  static Json ToJson(const AlgorithmChain& value);
+  static Json JsonSchema();
+};
+
 struct TuningOptions {
   std::vector<Parameter> parameters;
-  std::vector<std::string> algorithms{"LN_BOBYQA"};  ///< the chain, one per stage
-  std::vector<double> budget_split;                  ///< empty: equal shares
+  AlgorithmChain algorithms{"LN_BOBYQA"};
+  std::vector<double> budget_split;  ///< empty: equal shares
   long starts = 1;
   long budget = 100;
   double xtol_rel = 1e-4;
   std::uint64_t seed = 0;
-  std::vector<Constraint> constraints;
+  std::vector<Constraint> constraints;  ///< expanded (tune/constraints.hpp)
   Aggregate aggregate;
   std::vector<std::string> set;
   std::string location;  ///< "file: tuning.pid", for messages
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using schema::Nvp;
+    a->Visit(Nvp("parameters", &parameters, "the tuned parameters (non-empty; keys must not overlap)").Required());
+    a->Visit(Nvp("algorithm", &algorithms,
+                 "NLopt algorithm, \"AUGLAG:<name>\", or a chain, one per stage, each starting from the best point so far"));
+    a->Visit(Nvp("budget", &budget, "maximum number of evaluations over all stages and starts").In(Range::Closed(1, 1e7)));
+    a->Visit(Nvp("budget_split", &budget_split, "the stages' shares of the budget, summing to 1; empty: equal")
+                 .In(Range::Positive()));
+    a->Visit(Nvp("starts", &starts, "searches per local (LN_) stage: the incumbent and starts - 1 seeded draws in the box")
+                 .In(Range::Closed(1, 1e4)));
+    a->Visit(Nvp("xtol_rel", &xtol_rel, "relative step tolerance, in the search space").In(Range::NonNegative()));
+    a->Visit(Nvp("seed", &seed, "seeds NLopt's draws and the starts").In(Range::NonNegative()));
+    a->Visit(Nvp("constraints", &constraints, "g_i(θ) <= 0 over every scenario; needs LN_COBYLA, GN_ISRES or AUGLAG"));
+    a->Visit(Nvp("aggregate", &aggregate, "how the scenario costs combine: \"mean\", \"max\" or {\"cvar\": alpha}"));
+    a->Visit(Nvp("set", &set, "\"path=value\" overrides applied for this tuning only (e.g. a torque limit)"));
+  }
 
   /// Reads and finishes a tuning block; InputError names file and key (an unknown algorithm
   /// with the nearest supported name suggested, lower >= upper, log with lower <= 0, a
@@ -94,8 +124,14 @@ struct TuningOptions {
   void Validate() const;
   /// Evaluations per stage: the budget split by budget_split (each stage >= 1).
   std::vector<long> StageBudgets() const;
+  /// As tune.json records the settings: the declared keys but the parameters and constraints
+  /// (recorded apart), with stage_budgets and stochastic.
   Json ToJson() const;
 };
+
+/// The schema of the `tuning` key of a problem file: one block (with `parameters`), or blocks by
+/// controller name.
+Json TuningSchema();
 
 /// The supported NLopt algorithm names (without the AUGLAG: prefix).
 const std::vector<std::string>& SupportedAlgorithms();
