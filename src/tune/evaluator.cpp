@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "koopctl/control/controllers/kfosmc.hpp"
+#include "koopctl/control/factory.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/koopman/model.hpp"
 #include "koopctl/sim/simulation.hpp"
@@ -221,6 +222,12 @@ void TuningProblem::SetValues(Json& problem, const std::vector<double>& values) 
 Json TuningProblem::WithValues(const std::vector<double>& values) const {
   Json json = base_;
   SetValues(json, values);
+  // The tuned block as its declaration writes it: every key, defaults included, so that the file
+  // states each gain and option the tuned run used.
+  Json& block = json["controllers"][controller_];
+  ConfigNode node(block, path_.string(), "controllers." + controller_);
+  const control::ControllerSpec spec = control::ReadController(node);
+  block = schema::WriteValue(spec);
   return json;
 }
 

@@ -7,6 +7,7 @@
 
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/tune.hpp"
+#include "koopctl/control/factory.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/io/problem.hpp"
 #include "koopctl/tune/evaluator.hpp"
@@ -48,6 +49,22 @@ TEST(Evaluator, AgreesWithThePlainSimulatePathScenarioByScenario) {
   }
   EXPECT_GT(worst_saturation, 0);  // the limit binds, so the constraint values were exercised
   EXPECT_EQ(e.g[0], worst_saturation - 0.05);  // g = worst scenario - max
+}
+
+TEST(Evaluator, TunedBlockIsWrittenThroughItsDeclaration) {
+  const tune::TuningProblem t = tune::TuningProblem::Load({kProblem, "pid", std::nullopt, std::nullopt, {}});
+  const Json tuned = t.WithValues({120, 15, 35});
+  const Json& block = tuned["controllers"]["pid"];
+  EXPECT_EQ(block["kp"], Json::array({120.0, 120.0}));
+  EXPECT_EQ(block["kd"], Json::array({35.0, 35.0}));
+  // Every declared key is there, the defaults the file left out included (output, integral_limit).
+  const Json declared = schema::ObjectSchema<control::PidSpec>()["properties"];
+  for (const auto& key : declared.items()) EXPECT_TRUE(block.contains(key.key())) << key.key();
+  // Reading the written block and writing it again changes nothing: the writer and reader agree.
+  ConfigNode node(block, "tuned", "controllers.pid");
+  EXPECT_EQ(schema::WriteValue(control::ReadController(node)), block);
+  // The other blocks are as the problem file has them.
+  EXPECT_EQ(tuned["plant"], ReadJsonFile(kProblem)["plant"]);
 }
 
 TEST(Evaluator, SameBitsForEveryThreadCount) {

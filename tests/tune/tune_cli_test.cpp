@@ -24,7 +24,11 @@ TEST(TuneCli, TunedProblemReproducesTheTunedRun) {
   const auto tune = nlohmann::json::parse(ReadText(dir / "tune" / "tune.json"));
   EXPECT_EQ(tune["evaluations"], 15);
   const auto tuned = nlohmann::json::parse(ReadText(dir / "tune" / "tuned_problem.json"));
-  EXPECT_EQ(tuned["controllers"]["pid"]["kp"], tune["best"]["values"][0]);
+  // One kp for both joints, written back through the declaration as [kp, kp] with every other key.
+  const nlohmann::json kp = tune["best"]["values"][0];
+  EXPECT_EQ(tuned["controllers"]["pid"]["kp"], nlohmann::json::array({kp, kp}));
+  for (const char* key : {"type", "ki", "kd", "output", "integral_limit", "model"})
+    EXPECT_TRUE(tuned["controllers"]["pid"].contains(key)) << key;
   EXPECT_NE(tuned["controllers"]["kms"]["model"], "models/paper_K.json");  // re-based to the output folder
 
   const CliResult sim = RunCli("simulate " + (dir / "tune" / "tuned_problem.json").string() +

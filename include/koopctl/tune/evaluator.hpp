@@ -68,7 +68,8 @@ class TuningProblem {
   };
   /// Simulates every scenario at `values` (natural units, one per parameter). Thread-safe.
   Evaluation Evaluate(const std::vector<double>& values) const;
-  /// The problem (overrides and tuning.set applied, no scenario) with `values` set.
+  /// The problem (overrides and tuning.set applied, no scenario) with `values` set; the tuned
+  /// controller's block is written through its schema declaration (all keys, defaults explicit).
   Json WithValues(const std::vector<double>& values) const;
 
   const TuningOptions& options() const { return options_; }
