@@ -13,6 +13,7 @@
 #include "koopctl/core/error.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/report/gnuplot.hpp"
+#include "plot_inputs.hpp"
 #include "plot_validation.hpp"
 
 namespace koopctl::app {
@@ -87,15 +88,6 @@ std::vector<Figure> Figures() {
   return figures;
 }
 
-std::string StringKey(const Json& run, const std::string& key, const std::string& where,
-                      std::optional<std::string> fallback) {
-  if (!run.contains(key) && fallback) return *fallback;
-  KOOPCTL_THROW_UNLESS(run.contains(key), where << "." << key << ": missing (expected a string)");
-  KOOPCTL_THROW_UNLESS(run[key].is_string() && !run[key].get<std::string>().empty(),
-                       where << "." << key << ": expected a non-empty string, got " << run[key].dump());
-  return run[key].get<std::string>();
-}
-
 // Relative to DIR so that DIR and the report's folder can move together (results/paper/...).
 std::string ScriptPath(const fs::path& file, const fs::path& out) {
   const fs::path absolute = fs::weakly_canonical(fs::absolute(file));
@@ -105,33 +97,24 @@ std::string ScriptPath(const fs::path& file, const fs::path& out) {
 
 std::vector<Run> LoadRuns(const fs::path& report_path, const Json& report, const fs::path& out) {
   const std::string file = report_path.string();
-  KOOPCTL_THROW_UNLESS(report.is_object() && report.contains("runs") && report["runs"].is_array() &&
-                           !report["runs"].empty(),
-                       file << ": runs: expected a non-empty array of runs (a report written by "
-                               "koopctl simulate)");
+  ConfigNode node(report, file, "");
+  const auto declared = schema::Read<internal::PlotRunReport>(node);
+  KOOPCTL_THROW_UNLESS(!declared.runs.empty(), node.Where("runs") << ": expected a non-empty array of runs (a report "
+                                                                     "written by koopctl simulate)");
   std::vector<Run> runs;
-  for (size_t i = 0; i < report["runs"].size(); ++i) {
-    const Json& entry = report["runs"][i];
+  for (size_t i = 0; i < declared.runs.size(); ++i) {
+    const internal::PlotRun& entry = declared.runs[i];
     const std::string where = file + ": runs[" + std::to_string(i) + "]";
-    KOOPCTL_THROW_UNLESS(entry.is_object(), where << ": expected an object, got " << entry.dump());
     Run run;
-    run.name = StringKey(entry, "name", where, std::nullopt);
-    const std::string trajectory = StringKey(entry, "trajectory", where, std::nullopt);
-    const std::string acts_on = StringKey(entry, "acts_on", where, "arm");
-    KOOPCTL_THROW_UNLESS(acts_on == "arm" || acts_on == "model",
-                         where << ".acts_on: expected \"arm\" or \"model\", got \"" << acts_on << "\"");
-    run.model_space = acts_on == "model";
-    const std::string status = StringKey(entry, "status", where, "ok");
-    KOOPCTL_THROW_UNLESS(status == "ok" || status == "diverged",
-                         where << ".status: expected \"ok\" or \"diverged\", got \"" << status << "\"");
-    run.diverged = status == "diverged";
-    const fs::path csv = report_path.parent_path() / trajectory;
+    run.name = entry.name;
+    run.model_space = entry.acts_on == "model";
+    run.diverged = entry.status == sim::SimStatus::kDiverged;
+    const fs::path csv = report_path.parent_path() / entry.trajectory;
     KOOPCTL_THROW_UNLESS(fs::is_regular_file(csv), where << ".trajectory: cannot open the file \""
                                                          << csv.string() << "\"");
     run.table = ReadCsv(csv);
     for (const auto& column : kRequiredColumns) run.table.Column(column);  // throws naming both
-    run.t_end = entry.contains("t_end") && entry["t_end"].is_number() ? entry["t_end"].get<double>()
-                                                                      : run.Col("t").back();
+    run.t_end = entry.t_end.value_or(run.Col("t").back());
     run.label = run.name + (run.model_space ? " (model, not arm)" : "") +
                 (run.diverged ? " (diverged at t = " + Short(run.t_end) + " s)" : "");
     run.path = ScriptPath(csv, out);
@@ -373,14 +356,15 @@ namespace {
 // The figures of a validate report (nrmse against horizon, predicted against true), guarded.
 std::vector<GnuplotFigure> ValidationFiguresGuarded(const PlotArgs& args, const Json& report, const fs::path& out,
                                                     const std::string& terminal) {
+  ConfigNode node(report, args.report.string(), "");
+  const auto declared = schema::Read<internal::PlotValidationReport>(node);
   std::vector<GnuplotFigure> figures;
-  for (auto& f : internal::ValidationFigures(args.report, report, terminal,
+  for (auto& f : internal::ValidationFigures(args.report, declared, terminal,
                                              [&](const fs::path& file) { return ScriptPath(file, out); })) {
     figures.push_back({f.name, std::move(f.script), std::move(f.caption)});
   }
   std::vector<fs::path> inputs{args.report}, outputs{out / "figures.md"};
-  if (report.contains("predictions") && report["predictions"].is_string())
-    inputs.push_back(args.report.parent_path() / report["predictions"].get<std::string>());
+  if (declared.predictions) inputs.push_back(args.report.parent_path() / *declared.predictions);
   for (const auto& f : figures) {
     outputs.push_back(out / (f.name + ".gp"));
     outputs.push_back(out / (f.name + ".png"));

@@ -26,15 +26,16 @@ std::string Header(const std::string& name, const std::string& title, const std:
   return s.str();
 }
 
-FigureScript NrmseFigure(const Json& report, const std::vector<std::string>& names, const std::string& terminal,
-                         const std::string& source) {
-  const Json& per = report["per_horizon"];
-  int lo = per[0]["horizon"], hi = lo;
+FigureScript NrmseFigure(const PlotValidationReport& report, const std::string& terminal, const std::string& source) {
+  const std::vector<PlotHorizon>& per = report.per_horizon;
+  const std::vector<std::string>& names = report.names;
+  long lo = per[0].horizon, hi = lo;
   std::ostringstream data;
-  for (const Json& h : per) {
-    lo = std::min(lo, h["horizon"].get<int>()), hi = std::max(hi, h["horizon"].get<int>());
-    data << h["horizon"].get<int>();
-    for (const Json& v : h["nrmse"]) data << " " << FormatDouble(v.get<double>());
+  for (const PlotHorizon& h : per) {
+    lo = std::min(lo, h.horizon), hi = std::max(hi, h.horizon);
+    data << h.horizon;
+    // A prediction that blew up has no finite nrmse (null): a gap in the line, not a crash.
+    for (const Json& v : h.nrmse) data << " " << (v.is_number() ? FormatDouble(v.get<double>()) : std::string("NaN"));
     data << "\n";
   }
   std::ostringstream s;
@@ -54,7 +55,7 @@ FigureScript NrmseFigure(const Json& report, const std::vector<std::string>& nam
               std::to_string(lo) + " to " + std::to_string(hi) + " samples)."};
 }
 
-FigureScript PredictionFigure(const std::string& csv, const std::vector<std::string>& names, int horizon,
+FigureScript PredictionFigure(const std::string& csv, const std::vector<std::string>& names, long horizon,
                               const std::string& terminal, const std::string& source) {
   const int rows = static_cast<int>((names.size() + 1) / 2);
   std::ostringstream s;
@@ -80,26 +81,27 @@ FigureScript PredictionFigure(const std::string& csv, const std::vector<std::str
 
 }  // namespace
 
-std::vector<FigureScript> ValidationFigures(const std::filesystem::path& report_path, const Json& report,
+std::vector<FigureScript> ValidationFigures(const std::filesystem::path& report_path, const PlotValidationReport& report,
                                             const std::string& terminal,
                                             const std::function<std::string(const std::filesystem::path&)>& csv_path) {
   const std::string file = report_path.string();
-  KOOPCTL_THROW_UNLESS(report.contains("per_horizon") && report["per_horizon"].is_array() &&
-                           !report["per_horizon"].empty() && report.contains("names") && report["names"].is_array(),
-                       file << ": per_horizon: expected a validate report with per_horizon and names");
-  const std::vector<std::string> names = report["names"].get<std::vector<std::string>>();
-  for (const Json& h : report["per_horizon"])
-    KOOPCTL_THROW_UNLESS(h.contains("horizon") && h.contains("nrmse") && h["nrmse"].size() == names.size(),
-                         file << ": per_horizon: expected horizon and nrmse (one per name) in " << h.dump().substr(0, 80));
+  KOOPCTL_THROW_UNLESS(!report.per_horizon.empty(), file << ": per_horizon: expected a non-empty array of horizons");
+  for (size_t i = 0; i < report.per_horizon.size(); ++i) {
+    const Json& nrmse = report.per_horizon[i].nrmse;
+    bool ok = nrmse.is_array() && nrmse.size() == report.names.size();
+    for (size_t k = 0; ok && k < nrmse.size(); ++k) ok = nrmse[k].is_number() || nrmse[k].is_null();
+    KOOPCTL_THROW_UNLESS(ok, file << ": per_horizon[" << i << "].nrmse: expected " << report.names.size()
+                                  << " numbers (or null), one per name, got " << nrmse.dump().substr(0, 80));
+  }
   const std::string source = csv_path(report_path);
-  std::vector<FigureScript> figures{NrmseFigure(report, names, terminal, source)};
-  if (report.contains("predictions") && report["predictions"].is_string()) {
-    const std::filesystem::path csv = report_path.parent_path() / report["predictions"].get<std::string>();
+  std::vector<FigureScript> figures{NrmseFigure(report, terminal, source)};
+  if (report.predictions) {
+    const std::filesystem::path csv = report_path.parent_path() / *report.predictions;
     KOOPCTL_THROW_UNLESS(std::filesystem::is_regular_file(csv),
                          file << ": predictions: cannot open the file \"" << csv.string() << "\"");
-    int longest = 0;
-    for (const Json& h : report["per_horizon"]) longest = std::max(longest, h["horizon"].get<int>());
-    figures.push_back(PredictionFigure(csv_path(csv), names, longest, terminal, source));
+    long longest = 0;
+    for (const PlotHorizon& h : report.per_horizon) longest = std::max(longest, h.horizon);
+    figures.push_back(PredictionFigure(csv_path(csv), report.names, longest, terminal, source));
   }
   return figures;
 }

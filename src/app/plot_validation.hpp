@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "koopctl/core/config.hpp"
+#include "plot_inputs.hpp"
 
 namespace koopctl::app::internal {
 
@@ -20,8 +21,9 @@ struct FigureScript {
 };
 
 /// `csv_path(file)` names a file as the scripts in DIR reach it. Throws InputError for a report
-/// without per_horizon or with a missing predictions file.
-std::vector<FigureScript> ValidationFigures(const std::filesystem::path& report_path, const Json& report,
+/// without horizons, with an nrmse that does not match the names, or with a missing predictions
+/// file.
+std::vector<FigureScript> ValidationFigures(const std::filesystem::path& report_path, const PlotValidationReport& report,
                                             const std::string& terminal,
                                             const std::function<std::string(const std::filesystem::path&)>& csv_path);
 

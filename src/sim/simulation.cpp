@@ -61,8 +61,6 @@ Integrator ParseIntegrator(const std::string& text, const std::string& key) {
   return schema::ParseEnum<Integrator>(text, key);
 }
 
-std::string ToString(SimStatus status) { return status == SimStatus::kOk ? "ok" : "diverged"; }
-
 namespace {
 
 bool Finite(const Vec2& v) { return std::isfinite(v[0]) && std::isfinite(v[1]); }

@@ -101,6 +101,21 @@ fs::path TinyReport(const fs::path& dir, const std::string& csv, const std::stri
   return dir / "report.json";
 }
 
+// A validate report whose longest-horizon prediction blew up (inf, written as null): it still
+// plots, with a gap at that horizon.
+TEST(CliPlotTest, ValidateReportWithANonFiniteErrorPlotsAGap) {
+  const fs::path dir = ScratchDir("plot_validate_null");
+  Write(dir / "validation.json",
+        R"({"command": "validate", "names": ["q1", "q2"], "extra": {"kept": true},
+            "per_horizon": [{"horizon": 1, "nrmse": [0.01, 0.02], "rmse": [1, 2]},
+                            {"horizon": 50, "nrmse": [0.3, null]}]})");
+  const auto r = RunCli("plot " + (dir / "validation.json").string() + " --out " + (dir / "figs").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string gp = ReadText(dir / "figs" / "nrmse_horizon.gp");
+  EXPECT_NE(gp.find("\n1 0.01 0.02\n50 0.3 NaN\n"), std::string::npos) << gp;
+  EXPECT_FALSE(fs::exists(dir / "figs" / "prediction_episode.png"));  // the report names no predictions CSV
+}
+
 const std::string kGoodCsv =
     "t,q1,q2,dq1,dq2,tau1,tau2,q1_ref,q2_ref\n0,0,0,0,0,0,0,0,0\n0.5,0.1,0.2,0.1,0.2,1,2,0.3,0.4\n";
 
@@ -137,7 +152,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "report.json: runs[0].trajectory: missing"},
         BadPlot{"bad_acts_on", kGoodCsv,
                 "[{\"name\": \"a\", \"trajectory\": \"a.csv\", \"acts_on\": \"robot\"}]",
-                "runs[0].acts_on: expected \"arm\" or \"model\""}),
+                "runs[0].acts_on: expected one of \"arm\", \"model\", got \"robot\""}),
     [](const auto& param_info) { return param_info.param.name; });
 
 TEST(CliPlotTest, MissingGnuplotExitsOneAndWritesNothing) {

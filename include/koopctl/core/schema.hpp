@@ -27,7 +27,9 @@
 // structs with `static constexpr const char* kType`, selected by the block's "type" key: the
 // variant is the registry), Json (kept raw, with a schema given by the field) and Deferred<T> /
 // DeferredMap<T> (kept raw and read later by the command that needs it, declared as T here).
-// A struct with `void Validate(const std::string& where) const` is checked after it is read.
+// A struct with `void Validate(const std::string& where) const` is checked after it is read. A
+// struct with `static constexpr bool kOpen = true` is an open object: the keys it does not declare
+// are left alone (koopctl's own reports read back by plot, which carry more than plot uses).
 
 #include <concepts>
 #include <optional>
@@ -130,6 +132,8 @@ template <class T>
 concept Serializable = requires(T& t, Reader* r) { t.Serialize(r); };
 template <class T>
 concept Validating = requires(const T& t, const std::string& where) { t.Validate(where); };
+template <class T>
+concept Open = requires { requires T::kOpen; };
 
 /// A type that reads, writes and describes itself (e.g. a value that is a string or an object).
 template <class T>
@@ -537,7 +541,7 @@ template <class T>
 void Read(ConfigNode& node, T* value) {
   Reader reader(node);
   value->Serialize(&reader);
-  node.Finish();
+  if constexpr (!Open<T>) node.Finish();
   if constexpr (Validating<T>) value->Validate(node.Location());
 }
 
@@ -562,7 +566,9 @@ Json ObjectSchema() {
   T instance{};
   SchemaArchive archive;
   instance.Serialize(&archive);
-  return archive.Object();
+  Json object = archive.Object();
+  if constexpr (Open<T>) object.erase("additionalProperties");
+  return object;
 }
 
 }  // namespace koopctl::schema

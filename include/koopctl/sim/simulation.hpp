@@ -79,7 +79,11 @@ struct Sample {
 using Observer = std::function<void(const Sample&)>;
 
 enum class SimStatus { kOk, kDiverged };
-std::string ToString(SimStatus status);
+inline std::span<const schema::Choice<SimStatus>> Choices(SimStatus) {
+  static constexpr schema::Choice<SimStatus> kNames[] = {{SimStatus::kOk, "ok"}, {SimStatus::kDiverged, "diverged"}};
+  return kNames;
+}
+inline std::string ToString(SimStatus status) { return schema::ToName(status); }
 
 struct SimResult {
   SimStatus status = SimStatus::kOk;
