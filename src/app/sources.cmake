@@ -10,6 +10,7 @@ target_sources(koopctl PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/reproduce_summary.cpp
   ${CMAKE_CURRENT_LIST_DIR}/reproduce_tuning.cpp
   ${CMAKE_CURRENT_LIST_DIR}/schema.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/schema_markdown.cpp
   ${CMAKE_CURRENT_LIST_DIR}/select.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulate.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tune.cpp)

@@ -110,8 +110,12 @@ int main(int argc, char** argv) {
   tun->add_option("--out", tune.out, "Output folder")->required();
 
   std::string schema_kind;
+  bool schema_markdown = false;
   auto* sch = app.add_subcommand("schema", "Print the JSON Schema (draft 2020-12) of an input kind");
-  sch->add_option("kind", schema_kind, "problem | collect")->required();
+  std::string kinds;
+  for (const auto& k : koopctl::app::SchemaKinds()) kinds += (kinds.empty() ? "" : " | ") + k;
+  sch->add_option("kind", schema_kind, kinds)->required();
+  sch->add_flag("--markdown", schema_markdown, "Print the key reference (Markdown) instead");
 
   try {
     app.parse(argc, argv);
@@ -138,7 +142,8 @@ int main(int argc, char** argv) {
     } else if (*rep) {
       koopctl::app::Reproduce(reproduce);
     } else if (*sch) {
-      std::cout << koopctl::app::Schema(schema_kind).dump(2) << "\n";
+      std::cout << (schema_markdown ? koopctl::app::SchemaMarkdown(schema_kind)
+                                    : koopctl::app::Schema(schema_kind).dump(2) + "\n");
     } else if (*plt) {
       koopctl::app::Plot(plot);
     } else if (*tun) {

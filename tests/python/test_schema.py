@@ -74,6 +74,22 @@ def test_committed_schema_is_the_generated_one(kind):
 
 
 @pytest.mark.parametrize("kind", KINDS)
+def test_committed_reference_is_the_generated_one(kind):
+    r = subprocess.run([BINARY, "schema", kind, "--markdown"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (SCHEMAS / f"{kind}.md").read_text() == r.stdout, (
+        f"regenerate: koopctl schema {kind} --markdown > schemas/{kind}.md")
+
+
+def test_reference_rows_come_from_the_declarations():
+    """One row of the problem reference, against the schema it is made from."""
+    schema = json.loads(generated("problem"))
+    m1 = schema["properties"]["plant"]["properties"]["m1"]
+    row = f"| `plant.m1` | number > 0 | `{json.dumps(m1['default'])}` | {m1['description']} |"
+    assert row in (SCHEMAS / "problem.md").read_text().splitlines()
+
+
+@pytest.mark.parametrize("kind", KINDS)
 def test_shipped_files_validate(kind):
     blocks = {"collect": collect_blocks, "tuning": tuning_blocks}
     inputs = blocks[kind]() if kind in blocks else [(p.name, json.loads(p.read_text())) for p in shipped(kind)]

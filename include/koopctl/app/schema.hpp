@@ -16,4 +16,8 @@ std::vector<std::string> SchemaKinds();
 /// The schema document of `kind`. Throws InputError naming the kind (with the nearest valid one).
 Json Schema(const std::string& kind);
 
+/// The key reference of `kind` in Markdown, made from Schema(kind): one table row per key (its
+/// dotted path, what it may be, its default, its doc). The committed copies are schemas/KIND.md.
+std::string SchemaMarkdown(const std::string& kind);
+
 }  // namespace koopctl::app
