@@ -104,12 +104,12 @@ def paper():
     return json.loads((SOURCE / "problems/paper_2dof.json").read_text())
 
 
-def refused_by_koopctl(problem):
+def refused_by_koopctl(problem, verb=("simulate", "--controllers", "pid")):
+    """`koopctl VERB p.json ... --out out` exits 2 and writes nothing; and its stderr."""
     with tempfile.TemporaryDirectory(prefix="koopctl_schema_") as d:
         path = Path(d) / "p.json"
         path.write_text(json.dumps(problem))
-        r = subprocess.run([BINARY, "simulate", path, "--controllers", "pid", "--out", Path(d) / "out"],
-                           capture_output=True, text=True)
+        r = subprocess.run([BINARY, verb[0], path, *verb[1:], "--out", Path(d) / "out"], capture_output=True, text=True)
         return r.returncode == 2 and not (Path(d) / "out").exists(), r.stderr
 
 
@@ -148,15 +148,6 @@ def tune_robust():
     return p
 
 
-def refused_by_tune(problem):
-    with tempfile.TemporaryDirectory(prefix="koopctl_schema_") as d:
-        path = Path(d) / "p.json"
-        path.write_text(json.dumps(problem))
-        r = subprocess.run([BINARY, "tune", path, "--controller", "fosmc", "--out", Path(d) / "out"],
-                           capture_output=True, text=True)
-        return r.returncode == 2 and not (Path(d) / "out").exists(), r.stderr
-
-
 # Edits of tune_robust.json's fosmc tuning block and its scenarios, which only `tune` reads.
 BAD_TUNING = {
     "unknown_key": lambda p: p["tuning"]["fosmc"].update({"budjet": 3}),
@@ -180,7 +171,7 @@ def test_tuning_schema_refuses_what_tune_refuses(case):
     assert list(problem_schema.iter_errors(bad)), f"the problem schema accepts {case}"
     if bad["tuning"] != good["tuning"]:
         assert list(tuning_schema.iter_errors(bad["tuning"])), f"the tuning schema accepts {case}"
-    refused, stderr = refused_by_tune(bad)
+    refused, stderr = refused_by_koopctl(bad, ("tune", "--controller", "fosmc"))
     assert refused, stderr
 
 
