@@ -29,6 +29,10 @@ std::string Enum(const Json& values) {
 
 // What a value may be, in a few words: "number > 0", "`"rk4"` \| `"dopri5"`", "array of number".
 std::string TypeText(const Json& s) {
+  if (s.contains("$ref")) {  // a definition, listed after the keys under its name
+    const std::string ref = s["$ref"].get<std::string>();
+    return "`" + ref.substr(ref.rfind('/') + 1) + "` spec (below)";
+  }
   if (s.contains("const")) return "`" + s["const"].dump() + "`";
   if (s.contains("enum")) return Enum(s["enum"]);
   if (s.contains("oneOf")) {
@@ -97,6 +101,8 @@ std::string SchemaMarkdown(const std::string& kind) {
       << "`schemas/" << kind << ".schema.json` is the same as a JSON Schema.\n\n"
       << "| key | value | default | description |\n| --- | --- | --- | --- |\n";
   Rows(s, "", out);
+  if (s.contains("$defs"))
+    for (const auto& [name, definition] : s["$defs"].items()) Rows(definition, name, out);
   return out.str();
 }
 

@@ -185,9 +185,11 @@ ConfigNode ConfigNode::Child(const std::string& key) {
 
 void ConfigNode::ThrowMissing(const std::string& key, const std::string& expected) const {
   // An unread key that looks like a typo of the missing one is what the user wrote: report it,
-  // as Finish() would have had reading got that far.
+  // as Finish() would have had reading got that far. Short keys (A, B, C) are one edit from each
+  // other: only a near miss of a longer key counts.
   for (const auto& item : node_->items()) {
-    if (used_.count(item.key()) == 0 && NearestWord(item.key(), {key}) == key)
+    if (used_.count(item.key()) == 0 && 3 * EditDistance(item.key(), key) <= static_cast<int>(key.size()) &&
+        NearestWord(item.key(), {key}) == key)
       KOOPCTL_THROW(Where(item.key()) << ": unknown key (did you mean \"" << key << "\"?)");
   }
   KOOPCTL_THROW(Where(key) << ": missing" << expected);

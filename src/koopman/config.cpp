@@ -70,7 +70,7 @@ void IdentifyConfig::Validate() const {
                        s << ": rank: only for method dmd, got method " << ToString(method));
   KOOPCTL_THROW_UNLESS(method != Method::kDmd || solver == SolverType::kClosedForm,
                        s << ": solver: method dmd uses the SVD (closed_form), got ceres");
-  KOOPCTL_THROW_UNLESS(!dictionary.items.empty(), s << ": dictionary: expected a non-empty list of specs, got []");
+  KOOPCTL_THROW_UNLESS(!dictionary.specs.empty(), s << ": dictionary: expected a non-empty list of specs, got []");
   KOOPCTL_THROW_UNLESS(method != Method::kEdmd || !input || input->empty(),
                        s << ": input: method edmd has no input (use edmdc), got " << input->size() << " names");
 }

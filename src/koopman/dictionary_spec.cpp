@@ -11,16 +11,16 @@ void DictionaryList::ReadFrom(ConfigNode& node, const std::string& key, Dictiona
   if (!raw) return;  // the default list
   KOOPCTL_THROW_UNLESS(raw->is_array(), node.Where(key) << ": expected a list of dictionary specs [{\"type\": ...}], got "
                                                         << raw->dump().substr(0, 120));
-  value->items.clear();
+  value->specs.clear();
   for (size_t i = 0; i < raw->size(); ++i) {
     ConfigNode item((*raw)[i], node.source(), schema::ChildPath(node, key) + "[" + std::to_string(i) + "]");
-    value->items.push_back(DictionarySpec::Read(item));
+    value->specs.push_back(DictionarySpec::Read(item));
   }
 }
 
 Json DictionaryList::ToJson(const DictionaryList& value) {
   Json out = Json::array();
-  for (const auto& spec : value.items) out.push_back(DictionarySpec::ToJson(spec));
+  for (const auto& spec : value.specs) out.push_back(DictionarySpec::ToJson(spec));
   return out;
 }
 

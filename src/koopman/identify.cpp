@@ -110,9 +110,9 @@ DictionaryList FittedSpec(const DictionaryList& dictionary, const ConcatenatedDi
                           const ConcatenatedDictionary& input_lift) {
   DictionaryList fitted;
   size_t si = 0, ii = 0;
-  for (const auto& spec : dictionary.items) {
+  for (const auto& spec : dictionary.specs) {
     const bool is_input = std::holds_alternative<InputProductSpec>(spec.value);
-    fitted.items.push_back(is_input ? input_lift.items()[ii++]->Spec() : lift.items()[si++]->Spec());
+    fitted.specs.push_back(is_input ? input_lift.items()[ii++]->Spec() : lift.items()[si++]->Spec());
   }
   return fitted;
 }
@@ -140,7 +140,7 @@ Lifts Prepare(const Trajectories& data, const IdentifyConfig& config) {
   l.inputs = internal::SelectColumns(data, l.input_names, false, src + ": input");
   l.dictionary = config.dictionary;
   if (config.method == Method::kDmd) {
-    KOOPCTL_THROW_UNLESS(l.dictionary.items.size() == 1 && std::holds_alternative<IdentitySpec>(l.dictionary.items[0].value),
+    KOOPCTL_THROW_UNLESS(l.dictionary.specs.size() == 1 && std::holds_alternative<IdentitySpec>(l.dictionary.specs[0].value),
                          src << ": dictionary: method dmd lifts with the identity only, got "
                              << DictionaryList::ToJson(l.dictionary).dump());
   }

@@ -24,7 +24,7 @@ constexpr double kLogEigenvalueTolerance = 1e-8;
 void BuildModelDictionaries(const DictionaryList& list, const DictionaryContext& context,
                             std::shared_ptr<const ConcatenatedDictionary>* lift,
                             std::shared_ptr<const ConcatenatedDictionary>* input_lift) {
-  const std::vector<DictionarySpec>& items = list.items;
+  const std::vector<DictionarySpec>& items = list.specs;
   std::vector<std::shared_ptr<const Dictionary>> state_items, input_items;
   for (size_t i = 0; i < items.size(); ++i) {
     DictionaryContext item_context = context;

@@ -233,20 +233,14 @@ def test_test_data_validates(kind):
         assert not errors, f"{name}: {errors[:3]}"
 
 
-def refused_by_identify(config):
+def refused_by(kind, value):
+    """koopctl identify (a config) or validate (a model) exits 2 on `value` and writes nothing."""
     with tempfile.TemporaryDirectory(prefix="koopctl_schema_") as d:
-        path, out = Path(d) / "c.json", Path(d) / "m.json"
-        path.write_text(json.dumps(config))
-        r = subprocess.run([BINARY, "identify", VALID / "data.csv", "--config", path, "--out", out],
-                           capture_output=True, text=True)
-        return r.returncode == 2 and not out.exists(), r.stderr
-
-
-def refused_by_validate(model):
-    with tempfile.TemporaryDirectory(prefix="koopctl_schema_") as d:
-        path, out = Path(d) / "m.json", Path(d) / "r.json"
-        path.write_text(json.dumps(model))
-        r = subprocess.run([BINARY, "validate", path, VALID / "data.csv", "--out", out], capture_output=True, text=True)
+        path, out = Path(d) / "in.json", Path(d) / "out.json"
+        path.write_text(json.dumps(value))
+        args = (["identify", VALID / "data.csv", "--config", path] if kind == "identify"
+                else ["validate", path, VALID / "data.csv"])
+        r = subprocess.run([BINARY, *args, "--out", out], capture_output=True, text=True)
         return r.returncode == 2 and not out.exists(), r.stderr
 
 
@@ -268,25 +262,17 @@ BAD_MODEL = {
 }
 
 
-@pytest.mark.parametrize("case", sorted(BAD_IDENTIFY))
-def test_identify_schema_refuses_what_koopctl_refuses(case):
-    v = validator("identify")
-    good = json.loads((VALID / "ident.json").read_text())
-    assert not list(v.iter_errors(good))
-    bad = copy.deepcopy(good)
-    BAD_IDENTIFY[case](bad)
-    assert list(v.iter_errors(bad)), f"the schema accepts {case}"
-    refused, stderr = refused_by_identify(bad)
-    assert refused, stderr
+BAD_INPUTS = {"identify": (VALID / "ident.json", BAD_IDENTIFY), "model": (VALID / "model.json", BAD_MODEL)}
 
 
-@pytest.mark.parametrize("case", sorted(BAD_MODEL))
-def test_model_schema_refuses_what_koopctl_refuses(case):
-    v = validator("model")
-    good = json.loads((VALID / "model.json").read_text())
+@pytest.mark.parametrize("kind,case", [(k, c) for k, (_, cases) in BAD_INPUTS.items() for c in sorted(cases)])
+def test_identify_and_model_schemas_refuse_what_koopctl_refuses(kind, case):
+    v = validator(kind)
+    path, cases = BAD_INPUTS[kind]
+    good = json.loads(path.read_text())
     assert not list(v.iter_errors(good))
     bad = copy.deepcopy(good)
-    BAD_MODEL[case](bad)
+    cases[case](bad)
     assert list(v.iter_errors(bad)), f"the schema accepts {case}"
-    refused, stderr = refused_by_validate(bad)
+    refused, stderr = refused_by(kind, bad)
     assert refused, stderr

@@ -113,7 +113,7 @@ struct ClosedFormOptions {
   Factorization factorization = Factorization::kAuto;
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(schema::Nvp("factorization", &factorization, "how the least-squares problem is solved (see the header)"));
+    a->Visit(schema::Nvp("factorization", &factorization, "auto: ldlt if well conditioned, else cod (see config.hpp)"));
   }
 };
 

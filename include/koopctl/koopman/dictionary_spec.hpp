@@ -26,7 +26,7 @@ struct DictionarySpec;
 
 /// A list of specs (concatenated in order), as a JSON array.
 struct DictionaryList {
-  std::vector<DictionarySpec> items;
+  std::vector<DictionarySpec> specs;
   static void ReadFrom(ConfigNode& node, const std::string& key, DictionaryList* value);
   static Json ToJson(const DictionaryList& value);
   static Json JsonSchema();

@@ -29,7 +29,7 @@ std::vector<std::string> ConcatenatedDictionary::names() const {
 
 DictionarySpec ConcatenatedDictionary::Spec() const {
   ConcatenationSpec spec;
-  for (const auto& item : items_) spec.items.items.push_back(item->Spec());
+  for (const auto& item : items_) spec.items.specs.push_back(item->Spec());
   return {spec};
 }
 
@@ -54,12 +54,12 @@ namespace internal {
 
 std::unique_ptr<ConcatenatedDictionary> BuildList(const DictionaryList& list, const DictionaryContext& context) {
   std::vector<std::shared_ptr<const Dictionary>> items;
-  for (size_t i = 0; i < list.items.size(); ++i) {
+  for (size_t i = 0; i < list.specs.size(); ++i) {
     DictionaryContext item_context = context;
     item_context.where = context.where + "[" + std::to_string(i) + "]";
     // Each item gets its own seed stream so that adding an item does not change another's k-means.
     item_context.seed = SubSeed(context.seed, i);
-    items.push_back(MakeDictionary(list.items[i], item_context));
+    items.push_back(MakeDictionary(list.specs[i], item_context));
   }
   return std::make_unique<ConcatenatedDictionary>(static_cast<int>(context.state_names.size()), std::move(items));
 }
