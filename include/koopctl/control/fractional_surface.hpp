@@ -56,15 +56,7 @@ namespace koopctl::control {
 
 enum class SurfaceVariant { kCorrected, kShortcut, kPaper };
 
-/// "corrected" / "shortcut" / "paper", the problem file's `variant` values.
-inline const char* ToString(SurfaceVariant variant) {
-  switch (variant) {
-    case SurfaceVariant::kCorrected: return "corrected";
-    case SurfaceVariant::kShortcut: return "shortcut";
-    case SurfaceVariant::kPaper: return "paper";
-  }
-  return "?";
-}
+/// The problem file's `variant` values.
 inline std::span<const schema::Choice<SurfaceVariant>> Choices(SurfaceVariant) {
   static constexpr schema::Choice<SurfaceVariant> kNames[] = {{SurfaceVariant::kCorrected, "corrected"},
                                                               {SurfaceVariant::kShortcut, "shortcut"},
