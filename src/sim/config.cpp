@@ -10,6 +10,9 @@ template <class... F>
 struct Overloaded : F... {
   using F::operator()...;
 };
+// Spelled out: clang before 17 does not deduce an aggregate's template arguments (P1816).
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
 
 std::unique_ptr<Reference> ReadKnots(const std::filesystem::path& file) {
   const CsvTable table = ReadCsv(file);
