@@ -22,19 +22,38 @@ seeds_for() {
   esac
 }
 
-for target in "${targets[@]}"; do
-  corpus=$build/fuzz/$target
+# One target: its run, then its summary lines; the exit status is the fuzzer's.
+fuzz_one() {
+  local target=$1 corpus=$build/fuzz/$1 seeds=() d status=0
   mkdir -p "$corpus"
-  seeds=()
   for d in $(seeds_for "$target"); do [ -d "$d" ] && seeds+=("$d"); done
-  echo "fuzz: $target for $seconds s (seeds: ${seeds[*]})"
   # -timeout 10: no loader may take 10 s on one input; -rss_limit_mb 2048: nor 2 GiB.
   # The whole log stays in BUILD_DIR/fuzz/<target>.log; the summary and any report are printed.
-  status=0
   "$build/tests/fuzz/${target}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$build/fuzz/$target-" "$corpus" "${seeds[@]}" \
     >"$build/fuzz/$target.log" 2>&1 || status=$?
+  echo "fuzz: $target for $seconds s (seeds: ${seeds[*]}): exit $status"
   grep -E "^(#[0-9]+[[:space:]]+DONE|stat::|==[0-9]+==|SUMMARY|.*ERROR|.*Test unit written|.*uncaught)" \
     "$build/fuzz/$target.log" || true
-  [ "$status" -eq 0 ] || { echo "fuzz: $target found a failing input (see $build/fuzz/$target.log)"; exit 1; }
+  [ "$status" -eq 0 ] || echo "fuzz: $target found a failing input (see $build/fuzz/$target.log)"
+  return "$status"
+}
+
+# As many targets at once as there are cores (each fuzzer is one process on one core): on 2 cores
+# the four 30 s runs of CI take 60 s, not 120. Every target runs to its end; any failure fails.
+jobs_max=${FUZZ_JOBS:-$(nproc)}
+failed=0
+running=0
+for target in "${targets[@]}"; do
+  if [ "$running" -ge "$jobs_max" ]; then
+    wait -n || failed=1
+    running=$((running - 1))
+  fi
+  fuzz_one "$target" &
+  running=$((running + 1))
 done
+while [ "$running" -gt 0 ]; do
+  wait -n || failed=1
+  running=$((running - 1))
+done
+[ "$failed" -eq 0 ] || { echo "fuzz: a target failed"; exit 1; }
