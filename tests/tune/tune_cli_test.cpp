@@ -24,7 +24,11 @@ TEST(TuneCli, TunedProblemReproducesTheTunedRun) {
   const auto tune = nlohmann::json::parse(ReadText(dir / "tune" / "tune.json"));
   EXPECT_EQ(tune["evaluations"], 15);
   const auto tuned = nlohmann::json::parse(ReadText(dir / "tune" / "tuned_problem.json"));
-  EXPECT_EQ(tuned["controllers"]["pid"]["kp"], tune["best"]["values"][0]);
+  // One kp for both joints, written back through the declaration as [kp, kp] with every other key.
+  const nlohmann::json kp = tune["best"]["values"][0];
+  EXPECT_EQ(tuned["controllers"]["pid"]["kp"], nlohmann::json::array({kp, kp}));
+  for (const char* key : {"type", "ki", "kd", "output", "integral_limit", "model"})
+    EXPECT_TRUE(tuned["controllers"]["pid"].contains(key)) << key;
   EXPECT_NE(tuned["controllers"]["kms"]["model"], "models/paper_K.json");  // re-based to the output folder
 
   const CliResult sim = RunCli("simulate " + (dir / "tune" / "tuned_problem.json").string() +
@@ -118,7 +122,9 @@ TEST(TuneCli, BadInputExitsTwoAndWritesNothing) {
       {"--controller pid --threads 0", "--threads"},
       {"--controller pid --set tuning.pid.algorithm=LN_COBYLA --set "
        "'tuning.pid.constraints=[{\"metric\":\"saturation_tme\",\"max\":0}]'",
-       "tuning.pid.constraints[0].metric: unknown metric \"saturation_tme\" (did you mean \"saturation_time\"?)"},
+       "tuning.pid.constraints[0].metric: expected one of \"max_abs_commanded_torque\", \"max_abs_torque\", "
+       "\"saturation_time\", \"max_abs_error\", \"max_abs_error_after\", \"diverged\", got \"saturation_tme\" "
+       "(did you mean \"saturation_time\"?)"},
       {"--controller pid --set 'tuning.pid.aggregate={\"cvar\":1.5}'",
        "tuning.pid.aggregate.cvar: expected alpha in (0, 1)"},
       {"--controller pid --set 'scenarios={\"sample\":{\"count\":3,\"seed\":1,\"ranges\":{\"plant.m2\":[1.6,0.8]}}}'",
