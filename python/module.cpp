@@ -181,7 +181,7 @@ std::shared_ptr<Model> Identify(py::handle data, py::handle config) {
 
 py::dict Validate(const Model& model, py::handle data, const std::vector<int>& horizons) {
   const koopman::Trajectories trajectories = io::TrajectoriesFromTables(
-      Tables(data), model.state_names(), model.input_names(), app::ModelTimeOptions(model));
+      Tables(data), model.state_names(), model.input_names(), model.time());
   app::RequireModelStep(trajectories, model, "model");
   KOOPCTL_THROW_UNLESS(!horizons.empty(), "horizons: expected at least one horizon");
   const Json report = koopman::Validate(model, trajectories, horizons).ToJson();

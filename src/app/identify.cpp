@@ -57,17 +57,9 @@ std::string LiftedCsv(const koopman::KoopmanModel& model, const koopman::Traject
   return csv;
 }
 
-koopman::TimeOptions ModelTimeOptions(const koopman::KoopmanModel& model) {
-  koopman::TimeOptions time;
-  const Json& t = model.fit().value("time", Json::object());
-  if (t.contains("tolerance") && t["tolerance"].is_number()) time.tolerance = t["tolerance"].get<double>();
-  if (t.value("resample", "none") == "linear") time.resample = koopman::Resample::kLinear;
-  return time;
-}
-
 void RequireModelStep(const koopman::Trajectories& data, const koopman::KoopmanModel& model,
                       const std::string& model_source) {
-  const double tolerance = ModelTimeOptions(model).tolerance;
+  const double tolerance = model.time().tolerance;
   KOOPCTL_THROW_UNLESS(std::abs(data.dt - model.dt()) <= tolerance * model.dt(),
                        data.source << ": t: mean step " << FormatDouble(data.dt) << " s differs from the model's dt "
                                    << FormatDouble(model.dt()) << " s (" << model_source
@@ -128,8 +120,8 @@ Json Validate(const ValidateArgs& args) {
   io::GuardOutputs(inputs, outputs);
   const Json model_json = ReadJsonFile(args.model);
   const auto model = koopman::KoopmanModel::FromJson(model_json, args.model.string());
-  const koopman::TimeOptions time = ModelTimeOptions(model);
-  const koopman::Trajectories data = io::ReadTrajectories(args.data, model.state_names(), model.input_names(), time);
+  const koopman::Trajectories data =
+      io::ReadTrajectories(args.data, model.state_names(), model.input_names(), model.time());
   RequireModelStep(data, model, args.model.string());
   std::string predictions;
   koopman::PredictionSink sink;

@@ -182,13 +182,15 @@ koopman::Trajectories TrajectoriesFromTables(const std::vector<CsvTable>& tables
       out.inputs.push_back(std::move(e.u));
     }
   }
-  out.time = time.ToJson();
-  out.time["mean_step"] = out.dt;
-  out.time["max_relative_deviation"] = worst;
+  koopman::TimeRecord record;
+  record.options = time;
+  record.mean_step = out.dt;
+  record.max_relative_deviation = worst;
   if (time.resample != koopman::Resample::kNone) {
-    out.time["samples_read"] = samples_read;
-    out.time["samples_resampled"] = out.samples();
+    record.samples_read = samples_read;
+    record.samples_resampled = out.samples();
   }
+  out.time = record.ToJson();
   out.Validate();
   return out;
 }

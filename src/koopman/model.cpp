@@ -21,6 +21,12 @@ constexpr double kLogEigenvalueTolerance = 1e-8;
 
 }  // namespace
 
+void FitBlock::ReadFrom(ConfigNode& node, const std::string& key, FitBlock* value) {
+  // Kept raw here: the model's constructor reads its declared part (it is built from fits too).
+  if (node.Has(key)) value->json = node.Child(key).json();
+  else node.Optional(key);
+}
+
 void BuildModelDictionaries(const DictionaryList& list, const DictionaryContext& context,
                             std::shared_ptr<const ConcatenatedDictionary>* lift,
                             std::shared_ptr<const ConcatenatedDictionary>* input_lift) {
@@ -50,6 +56,9 @@ KoopmanModel::KoopmanModel(Method method, double dt, std::vector<std::string> st
   context.input_names = input_names_;
   context.where = source + ": dictionary";
   BuildModelDictionaries(dictionary_, context, &lift_, &input_lift_);
+  const Json fit_json = fit_;  // a named copy: ConfigNode keeps a reference, and fit_ is the other json type
+  ConfigNode fit_node(fit_json, source, "fit");
+  time_ = schema::Read<FitFields>(fit_node).time.options;
   delay_ = lift_->delay();
   const long p = lift_->size(), q = input_dim() + input_lift_->size(), n = state_dim();
   KOOPCTL_THROW_UNLESS(std::isfinite(dt_) && dt_ > 0, source << ": dt: expected a positive number, got " << dt_);
@@ -170,7 +179,7 @@ nlohmann::json KoopmanModel::ToJson() const {
   for (const auto& name : input_lift_->names()) file.feature_names.push_back(name);
   file.A.value = A_, file.B.value = B_, file.C.value = C_;
   for (const auto& lambda : eigenvalues_) file.eigenvalues.push_back({lambda.real(), lambda.imag()});
-  file.fit = fit_;
+  file.fit.json = fit_;
   if (has_generator_) {
     file.generator = {{"F", schema::MatrixToJson(F_)}, {"G", schema::MatrixToJson(G_)}};
   } else {
@@ -193,7 +202,7 @@ KoopmanModel KoopmanModel::FromJson(const Json& json, const std::string& source)
   if (C.rows() == 0) C.resize(0, A.cols());
   if (B.rows() == 0 && B.cols() == 0) B.resize(A.rows(), 0);
   return KoopmanModel(file.method, file.dt, file.state_names, file.input_names, items, std::move(A), std::move(B),
-                      std::move(C), nlohmann::json(file.fit), source);
+                      std::move(C), std::move(file.fit.json), source);
 }
 
 MatrixX KoopmanModel::Rollout(const VectorX& x_aug, const MatrixX& u) const {

@@ -149,5 +149,59 @@ TEST(Model, FromJsonRejectsWrongSizes) {
   EXPECT_THROW(KoopmanModel::FromJson(j, "m.json"), InputError);
 }
 
+// A model's fit.time is read when the model is loaded: validation data is read with the same checks.
+KoopmanModel SmallModel() {
+  return KoopmanModel(Method::kEdmd, 0.1, {"a", "b"}, {}, DictionaryList{{{IdentitySpec{}}}}, MatrixX::Identity(2, 2),
+                      MatrixX(2, 0), MatrixX::Identity(2, 2));
+}
+
+TEST(Model, FitTimeIsReadWhenLoadedAndDefaultsWithout) {
+  auto j = SmallModel().ToJson();
+  j["fit"]["time"] = {{"tolerance", 0.01}, {"resample", "linear"}, {"mean_step", 0.1}, {"measured_later", 3}};
+  const KoopmanModel loaded = KoopmanModel::FromJson(j, "m.json");
+  EXPECT_EQ(loaded.time().resample, Resample::kLinear);
+  EXPECT_EQ(loaded.time().tolerance, 0.01);
+  const TimeOptions defaults;
+  for (const nlohmann::json& fit : {nlohmann::json::object(), nlohmann::json{{"time", nlohmann::json::object()}}}) {
+    j["fit"] = fit;
+    const KoopmanModel plain = KoopmanModel::FromJson(j, "m.json");
+    EXPECT_EQ(plain.time().resample, defaults.resample) << fit;
+    EXPECT_EQ(plain.time().tolerance, defaults.tolerance) << fit;
+  }
+}
+
+TEST(Model, BadFitTimeIsRefusedWithTheFileAndKeyPath) {
+  auto j = SmallModel().ToJson();
+  j["fit"]["time"] = {{"resample", "lin"}};
+  try {
+    KoopmanModel::FromJson(j, "m.json");
+    FAIL() << "accepted resample \"lin\"";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("m.json: fit.time.resample"), std::string::npos) << what;
+    EXPECT_NE(what.find("did you mean \"linear\""), std::string::npos) << what;
+  }
+  j["fit"]["time"] = {{"tolerance", 0.7}};  // above the declared 0.5
+  EXPECT_THROW(KoopmanModel::FromJson(j, "m.json"), InputError);
+  j["fit"]["time"] = {{"mean_step", "0.1"}};
+  EXPECT_THROW(KoopmanModel::FromJson(j, "m.json"), InputError);
+}
+
+TEST(Model, TimeRecordRoundTripsAndLeavesOutWhatWasNotMeasured) {
+  TimeRecord record;
+  record.options.resample = Resample::kLinear;
+  record.options.tolerance = 0.05;
+  record.mean_step = 0.01, record.max_relative_deviation = 0.2;
+  record.samples_read = 100, record.samples_resampled = 99;
+  const nlohmann::json written = record.ToJson();
+  const Json input = written;  // ConfigNode reads koopctl's (ordered) Json, and keeps a reference
+  ConfigNode node(input, "t.json", "");
+  const TimeRecord read = schema::Read<TimeRecord>(node);
+  EXPECT_EQ(read.ToJson(), written);
+  EXPECT_EQ(read.samples_resampled, 99);
+  const nlohmann::json plain = TimeRecord{}.ToJson();
+  EXPECT_EQ(plain, (nlohmann::json{{"tolerance", TimeOptions{}.tolerance}, {"resample", "none"}}));
+}
+
 }  // namespace
 }  // namespace koopctl::koopman

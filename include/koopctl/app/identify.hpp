@@ -18,8 +18,6 @@ namespace koopctl::app {
 std::vector<std::string> StateColumns(const koopman::IdentifyConfig& config);
 std::vector<std::string> InputColumns(const koopman::IdentifyConfig& config);
 
-/// The time checks a model was identified with (its fit.time), for reading validation data alike.
-koopman::TimeOptions ModelTimeOptions(const koopman::KoopmanModel& model);
 /// Throws InputError unless the data's mean step is the model's dt within its time tolerance: a
 /// model predicts one dt per step, so data at another rate would be scored against the wrong
 /// times. `model_source` names the model in the message.

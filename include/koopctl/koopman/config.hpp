@@ -130,6 +130,30 @@ struct TimeOptions {
   nlohmann::json ToJson() const;
 };
 
+/// A model's fit.time: the TimeOptions its data was read with, and what reading measured. io
+/// writes it; the model loader reads it back, so that validation data is read with the same
+/// checks. Open: the record is diagnostics, and a newer koopctl may measure more. The measured
+/// keys are absent in models whose fit recorded none (results/paper: "time": {}).
+struct TimeRecord {
+  static constexpr bool kOpen = true;
+  TimeOptions options;
+  std::optional<double> mean_step, max_relative_deviation;
+  std::optional<long> samples_read, samples_resampled;  ///< with resample only
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using schema::Nvp;
+    options.Serialize(a);
+    a->Visit(Nvp("mean_step", &mean_step, "measured: the mean step of the data, its dt [s]").In(Range::Positive()));
+    a->Visit(Nvp("max_relative_deviation", &max_relative_deviation, "measured: the largest step's deviation from "
+                                                                    "the mean step, relative")
+                 .In(Range::NonNegative()));
+    a->Visit(Nvp("samples_read", &samples_read, "measured (resample): samples in the files").In(Range::NonNegative()));
+    a->Visit(Nvp("samples_resampled", &samples_resampled, "measured (resample): samples on the uniform grid")
+                 .In(Range::NonNegative()));
+  }
+  nlohmann::json ToJson() const;
+};
+
 struct LossOptions {
   LossType type = LossType::kSquared;
   double scale = 1;

@@ -30,6 +30,25 @@ namespace koopctl::koopman {
 
 class ConcatenatedDictionary;
 
+/// The declared part of a model's fit; the rest (diagnostics, provenance, the config) is kept as
+/// written, for readers.
+struct FitFields {
+  static constexpr bool kOpen = true;
+  TimeRecord time;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(schema::Nvp("time", &time, "how the data's timestamps were checked: validation data is read alike"));
+  }
+};
+
+/// A model's fit: kept whole, described by FitFields (which the model reads of it).
+struct FitBlock {
+  Json json = Json::object();
+  static void ReadFrom(ConfigNode& node, const std::string& key, FitBlock* value);
+  static Json ToJson(const FitBlock& value) { return value.json; }
+  static Json JsonSchema() { return schema::ObjectSchema<FitFields>(); }
+};
+
 /// A model file as declared (the schema of kind `model`; a contract, DESIGN.md "Model JSON").
 /// KoopmanModel reads and writes through it. The keys marked "written for readers" are derived
 /// from the others; a loaded model recomputes them.
@@ -42,7 +61,7 @@ struct ModelFile {
   std::vector<std::string> lifted_names, feature_names;
   schema::Matrix A, B, C;
   Json eigenvalues = Json::array();
-  Json fit = Json::object();
+  FitBlock fit;
   Json generator;
   std::optional<std::string> generator_reason;
 
@@ -63,8 +82,7 @@ struct ModelFile {
     a->Visit(Nvp("eigenvalues", &eigenvalues, "of A, [re, im], by modulus (written for readers)")
                  .Schema(R"({"type": "array", "items": {"type": "array", "items": {"type": "number"},
                                                       "minItems": 2, "maxItems": 2}})"));
-    a->Visit(Nvp("fit", &fit, "how the model was fitted: diagnostics, provenance, the config")
-                 .Schema(R"({"type": "object"})"));
+    a->Visit(Nvp("fit", &fit, "how the model was fitted: diagnostics, provenance, the config"));
     a->Visit(Nvp("generator", &generator, "{\"F\", \"G\"}: the continuous-time generator, or null (written for readers)")
                  .Schema(R"({"oneOf": [{"type": "null"},
                                       {"type": "object", "required": ["F", "G"], "additionalProperties": false,
@@ -124,6 +142,8 @@ class KoopmanModel {
   const MatrixX& G() const { return G_; }
   const std::string& generator_reason() const { return generator_reason_; }
   const nlohmann::json& fit() const { return fit_; }
+  /// The time checks the model was identified with (its fit.time; defaults when it has none).
+  const TimeOptions& time() const { return time_; }
   const DictionaryList& dictionary() const { return dictionary_; }
 
  private:
@@ -137,6 +157,7 @@ class KoopmanModel {
   int delay_ = 0;
   MatrixX A_, B_, C_;
   nlohmann::json fit_;
+  TimeOptions time_;
   std::vector<std::complex<double>> eigenvalues_;
   bool has_generator_ = false;
   MatrixX F_, G_;
