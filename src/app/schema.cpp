@@ -28,6 +28,7 @@ Json Schema(const std::string& kind) {
     fill("cost", schema::ObjectSchema<tune::CostOptions>());
     fill("tuning", tune::TuningSchema());
     fill("scenarios", tune::ScenariosSchema());
+    root["$defs"] = koopman::DictionarySpec::Definitions();  // kfosmc's inline recipes identify with them
     return schema::Document("koopctl problem file",
                             "A problem for koopctl simulate, collect, tune and reproduce (DESIGN.md).", root);
   }

@@ -48,6 +48,36 @@ void FractionalSpec::ValidateWith(const FosmcParams& params, const std::string& 
 
 void FosmcSpec::Validate(const std::string& where) const { fractional.ValidateWith(params, where); }
 
+void ModelSource::ReadFrom(ConfigNode& node, const std::string& key, ModelSource* value) {
+  const Json& raw = node.Raw(key);  // required
+  if (raw.is_object()) {
+    ConfigNode recipe = node.Child(key);
+    ConfigNode collect = recipe.Child("collect");
+    schema::Read<CollectSpec>(collect);
+    // As the recipe's runners read it (app::SimulateInto, app::RunModelRecipe): the same messages.
+    ConfigNode identify = recipe.Child("identify");
+    koopman::IdentifyConfig::FromJson(identify.json(), identify.Location());
+    recipe.Finish();
+  } else {
+    KOOPCTL_THROW_UNLESS(raw.is_string(), node.Where(key) << ": expected a model file path or a recipe "
+                                                             "{\"collect\": ..., \"identify\": ...}, got "
+                                                          << raw.dump());
+  }
+  value->json = raw;
+}
+
+Json ModelSource::JsonSchema() {
+  Json collect = schema::ObjectSchema<CollectSpec>(), identify = schema::ObjectSchema<koopman::IdentifyConfig>();
+  collect["description"] = "collected on the simulated plant, with the problem's integrator";
+  identify["description"] = "the identification config, as koopctl identify --config reads it";
+  const Json recipe = {{"type", "object"},
+                       {"required", Json::array({"collect", "identify"})},
+                       {"properties", {{"collect", collect}, {"identify", identify}}},
+                       {"additionalProperties", false}};
+  return {{"oneOf", Json::array({Json{{"type", "string"}, {"description", "a model file, relative to the problem"}},
+                                 recipe})}};
+}
+
 void KfosmcSpec::Validate(const std::string& where) const { fractional.ValidateWith(params, where); }
 
 namespace {
@@ -92,19 +122,17 @@ std::unique_ptr<Controller> Build(const KfosmcSpec& spec, ConfigNode& block, con
   const FosmcParams p = LawParams(spec.params, spec.fractional, context);
   p.Validate(block.Location());
   const std::string where = block.Where("model");
-  if (spec.model.is_object()) {
+  if (spec.model.json.is_object()) {
     KOOPCTL_THROW_UNLESS(spec.mode == KfosmcMode::kArm, where << ": an inline recipe builds an arm model; "
                                                                  "mode \"model_space\" takes a model file");
     KOOPCTL_THROW_UNLESS(context.build_model != nullptr,
                          where << ": an inline model recipe runs only under `koopctl simulate`");
-    ConfigNode recipe(spec.model, block.source(), schema::ChildPath(block, "model"));
+    ConfigNode recipe(spec.model.json, block.source(), schema::ChildPath(block, "model"));
     return std::make_unique<Kfosmc>(p, context.build_model(recipe, *context.plant), context.control_period,
                                     spec.regularization, spec.torque_limit, block.Location());
   }
-  KOOPCTL_THROW_UNLESS(spec.model.is_string(), where << ": expected a model file path or a recipe "
-                                                        "{\"collect\": ..., \"identify\": ...}, got "
-                                                     << spec.model.dump());
-  const std::filesystem::path path = context.base_dir / spec.model.get<std::string>();
+  // Not an object: a string (ModelSource::ReadFrom).
+  const std::filesystem::path path = context.base_dir / spec.model.json.get<std::string>();
   const Json json = ReadJsonFile(path);
   if (spec.mode == KfosmcMode::kModelSpace) {
     return std::make_unique<ModelSpaceKfosmc>(p, ReadModelSpaceOperator(json, path.string()),

@@ -107,6 +107,30 @@ TEST(ControllerFactoryTest, ErrorsNameTheKey) {
             "koopctl: p.json: controllers.c.fractional.form.integrl: unknown key (did you mean \"integral\"?)");
 }
 
+// An inline recipe is read as declared when the block is read, before (and without) running it.
+TEST(ControllerFactoryTest, InlineRecipesAreReadAsDeclared) {
+  const auto read = [](const std::string& identify, const std::string& extra = "", long episodes = 1) {
+    const Json j = Json::parse(R"({"type": "kfosmc", "model": {"collect": {"episodes": )" + std::to_string(episodes) +
+                               R"(, "samples": 10, "sample_time": 0.01, "seed": 0, "excitation": {"type": "multisine",
+                               "amplitude": 1}}, "identify": )" + identify + extra + "}}");
+    ConfigNode node(j, "p.json", "controllers.c");
+    try {
+      const auto spec = ReadController(node);
+      EXPECT_EQ(schema::WriteValue(spec)["model"], j["model"]);  // kept as written
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(read(R"({"method": "edmdc"})"), "no error");
+  const std::string typo = read(R"({"regularisation": {"lambda": 1e-6}})");
+  EXPECT_NE(typo.find("p.json: controllers.c.model.identify"), std::string::npos) << typo;
+  EXPECT_NE(typo.find("did you mean \"regularization\""), std::string::npos) << typo;
+  EXPECT_NE(read("{}", R"(, "colect": {})").find("controllers.c.model.colect"), std::string::npos);
+  EXPECT_NE(read("{}", "", 0).find("controllers.c.model.collect.episodes"), std::string::npos);
+  EXPECT_NE(read("[]").find("controllers.c.model.identify"), std::string::npos);
+}
+
 TEST(ControllerFactoryTest, FractionalValidationNamesItsLocation) {
   // The path that does not go through the reader (tuning sets gains on built parameters).
   FosmcParams p;

@@ -127,6 +127,11 @@ BAD = {
     # in a controller that is not run: every block is read, not only the selected ones
     "nested_unknown_key": lambda p: p["controllers"]["fosmc"]["fractional"].update({"methd": "fast"}),
     "out_of_range": lambda p: p["plant"].update({"m1": -1}),
+    # inside kfosmc's inline recipe: the problem schema describes collect and identify as declared
+    "recipe_identify_unknown_key":
+        lambda p: p["controllers"]["kfosmc"]["model"]["identify"].update({"regularisation": {"lambda": 1e-6}}),
+    "recipe_collect_string_for_number":
+        lambda p: p["controllers"]["kfosmc"]["model"]["collect"].update({"episodes": "40"}),
 }
 
 
@@ -139,6 +144,14 @@ def test_schema_refuses_what_koopctl_refuses(case):
     assert list(v.iter_errors(bad)), f"the schema accepts {case}"
     refused, stderr = refused_by_koopctl(bad)
     assert refused, stderr
+
+
+def test_recipe_typo_is_refused_before_the_recipe_runs():
+    """Simulating the kfosmc itself: refused on reading, before collecting (well under a second)."""
+    bad = mutated(BAD["recipe_identify_unknown_key"])
+    refused, stderr = refused_by_koopctl(bad, ("simulate", "--controllers", "kfosmc"))
+    assert refused, stderr
+    assert "controllers.kfosmc.model.identify" in stderr and 'did you mean "regularization"' in stderr, stderr
 
 
 def tune_robust():

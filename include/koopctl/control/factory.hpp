@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "koopctl/control/collect_spec.hpp"
 #include "koopctl/control/controller.hpp"
 #include "koopctl/control/controllers/fosmc.hpp"
 #include "koopctl/control/controllers/pid.hpp"
@@ -97,6 +98,17 @@ inline std::span<const schema::Choice<KfosmcMode>> Choices(KfosmcMode) {
   return kNames;
 }
 
+/// kfosmc's `model`: a model file (relative to the problem) or an inline recipe {collect,
+/// identify}. Kept as written: the recipe runs when the controller is built (ControllerContext::
+/// build_model). It is read as declared all the same, so that a typo in the recipe of a controller
+/// that is not run is refused like one in any other block, and the problem schema describes it.
+struct ModelSource {
+  Json json;
+  static void ReadFrom(ConfigNode& node, const std::string& key, ModelSource* value);
+  static Json ToJson(const ModelSource& value) { return value.json; }
+  static Json JsonSchema();  ///< refers to koopman::DictionarySpec::Definitions() as "#/$defs"
+};
+
 struct KfosmcSpec {
   static constexpr const char* kType = "kfosmc";
   FosmcParams params;
@@ -104,7 +116,7 @@ struct KfosmcSpec {
   KfosmcMode mode = KfosmcMode::kArm;
   double regularization = 1e-9;
   std::optional<Vec2> torque_limit;
-  Json model;  ///< a model file path, or an inline recipe {"collect", "identify"}
+  ModelSource model;
   template <class Archive>
   void Serialize(Archive* a) {
     params.Serialize(a);
@@ -115,11 +127,7 @@ struct KfosmcSpec {
     a->Visit(schema::Nvp("torque_limit", &torque_limit, "clamp of the command per joint [N·m]; null: the plant's")
                  .In(Range::Positive()));
     a->Visit(schema::Nvp("model", &model, "a model file (relative to the problem) or a recipe {collect, identify}")
-                 .Required()
-                 .Schema(R"({"oneOf": [{"type": "string"},
-                                      {"type": "object", "required": ["collect", "identify"],
-                                       "properties": {"collect": {"type": "object"}, "identify": {"type": "object"}},
-                                       "additionalProperties": false}]})"));
+                 .Required());
   }
   void Validate(const std::string& where) const;
 };
