@@ -8,13 +8,7 @@ namespace koopctl::koopman {
 
 nlohmann::json TimeOptions::ToJson() const { return nlohmann::json(schema::Write(*this)); }
 
-nlohmann::json TimeRecord::ToJson() const {
-  nlohmann::json out = schema::Write(*this);
-  // The measured keys that were not measured are left out rather than written as null.
-  for (const char* key : {"mean_step", "max_relative_deviation", "samples_read", "samples_resampled"})
-    if (out[key].is_null()) out.erase(key);
-  return out;
-}
+nlohmann::json TimeRecord::ToJson() const { return nlohmann::json(schema::Write(*this)); }
 
 void Regularization::Validate(const std::string& where) const {
   // lambda 0 is the default: only a set lambda conflicts with lambda_absolute.

@@ -132,9 +132,20 @@ TEST(schema, WritingBackReadsTheSameValues) {
   const Json written = schema::Write(o);
   EXPECT_EQ(written["shape"], "round");  // the canonical name, not the alias
   EXPECT_EQ(written["pet"]["type"], "dog");
-  EXPECT_TRUE(written["limit"].is_null());
+  // A disengaged optional is left out (not null); an engaged one is written.
+  EXPECT_FALSE(written.contains("limit"));
+  EXPECT_EQ(written["extra"], Json({{"width", 7.0}}));
   const Options again = ReadText(written.dump());
   EXPECT_EQ(schema::Write(again), written);
+}
+
+// Leaving a disengaged optional out loses nothing: absent and null read alike, both as none.
+TEST(schema, AbsentAndNullOptionalsReadAlike) {
+  const Options absent = ReadText("{}"), null = ReadText(R"({"limit": null, "extra": null})");
+  EXPECT_FALSE(absent.limit || absent.extra || null.limit || null.extra);
+  EXPECT_EQ(schema::Write(absent), schema::Write(null));
+  const Options set = ReadText(R"({"limit": 4})");
+  EXPECT_EQ(schema::Write(set)["limit"], Json::array({4.0, 4.0}));
 }
 
 TEST(schema, JsonSchemaCarriesTypesRangesChoicesDefaultsAndDocs) {
@@ -150,6 +161,8 @@ TEST(schema, JsonSchemaCarriesTypesRangesChoicesDefaultsAndDocs) {
   EXPECT_EQ(s["properties"]["shape"]["enum"], Json::array({"round", "circle", "square"}));
   EXPECT_EQ(s["properties"]["shape"]["default"], "round");
   EXPECT_EQ(s["properties"]["inner"]["properties"]["width"]["default"], 2);
+  EXPECT_FALSE(s["properties"]["limit"].contains("default"));  // absent: none, not a null to write
+  EXPECT_EQ(s["properties"]["limit"]["oneOf"].back(), Json({{"type", "null"}}));  // null still reads as none
   const Json& pet = s["properties"]["pet"];
   ASSERT_EQ(pet["oneOf"].size(), 2u);
   EXPECT_EQ(pet["oneOf"][1]["properties"]["type"]["const"], "dog");

@@ -45,6 +45,18 @@ TEST(Config, JsonRoundTrip) {
   EXPECT_EQ(again.ToJson(), c.ToJson());
 }
 
+// A written-back config (a model's fit.config) holds what was given: no "$schema": "" and no
+// nulls for the options left unset.
+TEST(Config, WrittenConfigLeavesOutWhatWasNotGiven) {
+  const Json plain = IdentifyConfig::FromJson(Json::object(), "c.json").ToJson();
+  for (const char* key : {"$schema", "state", "input"}) EXPECT_FALSE(plain.contains(key)) << key;
+  EXPECT_FALSE(plain["regularization"].contains("lambda_absolute"));
+  const Json given = {{"$schema", "../schemas/identify.schema.json"}, {"state", {"q1"}}};
+  const Json written = IdentifyConfig::FromJson(given, "c.json").ToJson();
+  EXPECT_EQ(written["$schema"], given["$schema"]);
+  EXPECT_EQ(written["state"], given["state"]);
+}
+
 TEST(Config, UnknownDictionaryTypeNamesTheKey) {
   ExpectInputError([] { Identify(SmallLinear(), Config({{"dictionary", {{{"type", "identity"}}, {{"type", "hermit"}, {"degree", 2}}}}})); },
                    {"test.json: dictionary[1].type", "hermit", "(did you mean \"hermite\"?)"});

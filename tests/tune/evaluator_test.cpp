@@ -57,9 +57,13 @@ TEST(Evaluator, TunedBlockIsWrittenThroughItsDeclaration) {
   const Json& block = tuned["controllers"]["pid"];
   EXPECT_EQ(block["kp"], Json::array({120.0, 120.0}));
   EXPECT_EQ(block["kd"], Json::array({35.0, 35.0}));
-  // Every declared key is there, the defaults the file left out included (output, integral_limit).
+  // Every declared key with a default is there, the defaults the file left out included (output);
+  // the optionals that are none (integral_limit, model) are left out, as absent reads as none.
   const Json declared = schema::ObjectSchema<control::PidSpec>()["properties"];
-  for (const auto& key : declared.items()) EXPECT_TRUE(block.contains(key.key())) << key.key();
+  for (const auto& key : declared.items())
+    EXPECT_EQ(block.contains(key.key()), key.value().contains("default")) << key.key();
+  EXPECT_TRUE(block.contains("output"));
+  EXPECT_FALSE(block.contains("integral_limit"));
   // Reading the written block and writing it again changes nothing: the writer and reader agree.
   ConfigNode node(block, "tuned", "controllers.pid");
   EXPECT_EQ(schema::WriteValue(control::ReadController(node)), block);

@@ -27,8 +27,9 @@ TEST(TuneCli, TunedProblemReproducesTheTunedRun) {
   // One kp for both joints, written back through the declaration as [kp, kp] with every other key.
   const nlohmann::json kp = tune["best"]["values"][0];
   EXPECT_EQ(tuned["controllers"]["pid"]["kp"], nlohmann::json::array({kp, kp}));
-  for (const char* key : {"type", "ki", "kd", "output", "integral_limit", "model"})
-    EXPECT_TRUE(tuned["controllers"]["pid"].contains(key)) << key;
+  for (const char* key : {"type", "ki", "kd", "output"}) EXPECT_TRUE(tuned["controllers"]["pid"].contains(key)) << key;
+  // Optionals that are none are left out, not written as null (absent and null read alike).
+  for (const char* key : {"integral_limit", "model"}) EXPECT_FALSE(tuned["controllers"]["pid"].contains(key)) << key;
   EXPECT_NE(tuned["controllers"]["kms"]["model"], "models/paper_K.json");  // re-based to the output folder
 
   const CliResult sim = RunCli("simulate " + (dir / "tune" / "tuned_problem.json").string() +

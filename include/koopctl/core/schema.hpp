@@ -16,7 +16,8 @@
 //                                 the choices are checked, unknown keys refused with the nearest
 //                                 valid one; messages "FILE: key.path: what (expected ...)");
 //                                 absent keys keep the member's initial value (its default);
-//   schema::Write(params)         the struct as JSON (the same keys), for writing back;
+//   schema::Write(params)         the struct as JSON (the same keys), for writing back; a
+//                                 disengaged optional is left out (absent and null read alike);
 //   schema::ObjectSchema<T>()     a JSON Schema (draft 2020-12) fragment: type, range, enum,
 //                                 default, description, additionalProperties: false.
 //
@@ -149,6 +150,11 @@ template <class... Ts>
 struct IsVariant<std::variant<Ts...>> : std::true_type {};
 template <class T>
 concept Polymorphic = IsVariant<T>::value;
+
+template <class T>
+struct IsOptional : std::false_type {};
+template <class T>
+struct IsOptional<std::optional<T>> : std::true_type {};
 
 template <class T>
 struct IsVector : std::false_type {};
@@ -515,6 +521,11 @@ void Reader::Visit(const Field<T>& field) {
 
 template <class T>
 void Writer::Visit(const Field<T>& field) {
+  // A disengaged optional is left out: ReadField gives none for an absent key and for null alike,
+  // so the key says nothing, and a written-back file holds only what a user would write.
+  if constexpr (IsOptional<T>::value) {
+    if (!field.value->has_value()) return;
+  }
   json_[field.name] = WriteValue(*field.value);
 }
 
@@ -525,11 +536,15 @@ void SchemaArchive::Visit(const Field<T>& field) {
   if (field.required) {
     required_.push_back(field.name);
   } else if (field.value) {
-    // The member's initial value is the default (variants and deferred blocks have none to show).
+    // The member's initial value is the default (variants and deferred blocks have none to show;
+    // a disengaged optional's default is the key's absence, and an empty list of blocks says nothing).
     if constexpr (!Polymorphic<T> && !requires { field.value->items; } && !requires { field.value->json; } &&
                   !std::is_same_v<T, Json>) {
-      const Json d = WriteValue(*field.value);
-      if (!(d.is_array() && d.empty() && IsVector<T>::value && !std::is_same_v<T, std::vector<double>>)) s["default"] = d;
+      bool shown = true;
+      if constexpr (IsOptional<T>::value) shown = field.value->has_value();
+      const Json d = shown ? WriteValue(*field.value) : Json();
+      if (d.is_array() && d.empty() && IsVector<T>::value && !std::is_same_v<T, std::vector<double>>) shown = false;
+      if (shown) s["default"] = d;
     }
   }
   properties_[field.name] = std::move(s);

@@ -40,7 +40,7 @@ struct ReportSpec {
 /// Sections other commands read (collect, cost, tuning, scenarios) and the controllers are kept raw
 /// here and read by the command that uses them.
 struct ProblemFile {
-  std::string schema_uri;
+  std::optional<std::string> schema_uri;  ///< written back only when given
   std::optional<std::string> name;  ///< absent: the file's stem
   std::string description;
   model::PlantSpec plant;

@@ -198,7 +198,7 @@ struct CeresOptions {
 };
 
 struct IdentifyConfig {
-  std::string schema_uri;
+  std::optional<std::string> schema_uri;  ///< written back only when given
   std::optional<std::vector<std::string>> state, input;
   Method method = Method::kEdmdc;
   DictionaryList dictionary{{DictionarySpec{IdentitySpec{}}}};
