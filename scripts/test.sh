@@ -24,8 +24,8 @@ stage "release ctest" ctest --test-dir build --output-on-failure -j "$jobs"
 # symbolizer that turns a report's addresses into file:line). -O1 with line tables only: cheaper
 # to compile than -O2 -g, and a report still names file and line. A unity build: the heavy
 # headers are compiled once per batch of files. No benchmarks, no Python module, no package test
-# (a downstream project cannot link sanitized objects without the same flags). The few tests
-# that skip there say why next to their GTEST_SKIP (KOOPCTL_SANITIZED).
+# (a downstream project cannot link sanitized objects without the same flags). Every test runs
+# there; libFuzzer's coverage is only where input is read (cmake/fuzz_coverage_allowlist.txt).
 # CMAKE_CXX_COMPILER_LAUNCHER (e.g. ccache) passes through for local runs; CI has none.
 stage "sanitizer configure" env CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_UNITY_BUILD=ON "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" \

@@ -1,13 +1,30 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# koopctl_add_test(<module> <sources...>): one test executable per module, mirroring src/.
+# Whole pipelines (a reproduction; a test that kills a writer nine times) run several times slower
+# under the sanitizers: about 430 s of CPU for ReproduceTest.PaperStudy... there.
+set(KOOPCTL_LONG_TEST_TIMEOUT 600)
+if(KOOPCTL_SANITIZE)
+  set(KOOPCTL_LONG_TEST_TIMEOUT 1800)
+endif()
+
+# koopctl_add_test(<module> [LONG <gtest filter>] <sources...>): one test executable per module,
+# mirroring src/. The LONG tests start first under `ctest -j` (COST), so that the short ones fill
+# the other cores around them, and have KOOPCTL_LONG_TEST_TIMEOUT.
 function(koopctl_add_test module)
-  add_executable(${module}_test ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "LONG" "")
+  add_executable(${module}_test ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${module}_test PRIVATE koopctl::koopctl GTest::gtest_main koopctl_warnings)
   target_compile_definitions(${module}_test PRIVATE
     KOOPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KOOPCTL_BINARY="$<TARGET_FILE:koopctl_cli>")
-  gtest_discover_tests(${module}_test TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(arg_LONG)
+    gtest_discover_tests(${module}_test TEST_PREFIX "${module}." TEST_FILTER "${arg_LONG}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT ${KOOPCTL_LONG_TEST_TIMEOUT} COST 1000)
+    gtest_discover_tests(${module}_test TEST_PREFIX "${module}." TEST_FILTER "-${arg_LONG}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 600)
+  else()
+    gtest_discover_tests(${module}_test TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 foreach(module IN LISTS KOOPCTL_MODULES ITEMS cli)

@@ -70,6 +70,8 @@ KoopmanModel::KoopmanModel(Method method, double dt, std::vector<std::string> st
   KOOPCTL_THROW_UNLESS(C_.rows() == n && C_.cols() == p,
                        source << ": C: expected " << n << " x " << p << ", got " << C_.rows() << " x " << C_.cols());
   KOOPCTL_THROW_UNLESS(A_.allFinite() && B_.allFinite() && C_.allFinite(), source << ": A, B, C: expected finite entries");
+  CA_ = C_ * A_;
+  CB_ = C_ * B_;
   ComputeSpectrumAndGenerator();
 }
 
@@ -146,15 +148,14 @@ VectorX KoopmanModel::PredictState(const VectorX& x_aug, const VectorX& u) const
 
 void KoopmanModel::AffineStep(const VectorX& x_aug, VectorX* f0, MatrixX* G) const {
   KOOPCTL_DEMAND(f0 != nullptr && G != nullptr);
-  *f0 = C_ * (A_ * Lift(x_aug));
-  const MatrixX CB = C_ * B_;
+  *f0 = CA_ * Lift(x_aug);  // n x p rather than p x p: with a selection C, the same bits as C (A z)
   G->resize(state_dim(), input_dim());
   // φ(x, u) is linear in u, so column i of G is C B φ(x, e_i).
   VectorX e = VectorX::Zero(input_dim());
   for (int i = 0; i < input_dim(); ++i) {
     e.setZero();
     e[i] = 1.0;
-    G->col(i) = CB * InputFeatures(x_aug, e);
+    G->col(i) = CB_ * InputFeatures(x_aug, e);
   }
 }
 

@@ -1,4 +1,4 @@
-koopctl_add_test(app
+koopctl_add_test(app LONG "ReproduceTest.*:KillTest.*"
   ${CMAKE_CURRENT_SOURCE_DIR}/claims_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.cpp

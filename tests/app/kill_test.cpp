@@ -77,12 +77,6 @@ std::map<std::string, std::string> Contents(const fs::path& dir) {
 }
 
 TEST(KillTest, AKilledCommitLeavesEveryFileOldOrNewAndWhole) {
-#ifdef KOOPCTL_SANITIZED
-  // Not in the sanitizer folder: the test SIGKILLs the child at moments timed from an undisturbed
-  // run, and what it checks is rename(2)'s atomicity, not memory safety (the same OutputSet code
-  // runs sanitized in every other CLI test). Sanitized it took 9x its Release time (200 s).
-  GTEST_SKIP() << "SIGKILL timing test; runs in the Release folder";
-#endif
   const fs::path dir = ScratchDir("kill");
   ASSERT_EQ(RunToEnd(Args(dir / "old", 0)), 0);
   ASSERT_EQ(RunToEnd(Args(dir / "new", 1)), 0);

@@ -87,13 +87,6 @@ void ExpectTuningStudy(const fs::path& dir, const Json& study, long budget) {
 }
 
 TEST(ReproduceTest, PaperStudyIsComputedConsistentAndRepeatable) {
-#ifdef KOOPCTL_SANITIZED
-  // Not in the sanitizer folder: the whole reproduction (run twice here) did not end within
-  // ctest's 600 s there; Eigen's dense kernels in the identification study, uninlined at -O1 and
-  // instrumented, dominate. That alone would break CI's 30 minutes. Its steps run sanitized in the
-  // identify, simulate, tune and plot tests; this test runs in the Release folder.
-  GTEST_SKIP() << "the whole reproduction is too costly under the sanitizers; runs in the Release folder";
-#endif
   const long kBudget = 8;  // the tuning study's budget per controller: enough to move, small to run
   const fs::path a = ScratchDir("reproduce_a"), b = ScratchDir("reproduce_b");
   for (const fs::path& dir : {a, b}) {
@@ -191,13 +184,6 @@ TEST(ReproduceTest, PaperStudyIsComputedConsistentAndRepeatable) {
 }
 
 TEST(ReproduceTest, PidGainsThatGiveHalfARadianMakeTheClaimHold) {
-#ifdef KOOPCTL_SANITIZED
-  // Not in the sanitizer folder: the whole reproduction (with a tuning budget of 1) did not end within
-  // ctest's 600 s there; Eigen's dense kernels in the identification study, uninlined at -O1 and
-  // instrumented, dominate. That alone would break CI's 30 minutes. Its steps run sanitized in the
-  // identify, simulate, tune and plot tests; this test runs in the Release folder.
-  GTEST_SKIP() << "the whole reproduction is too costly under the sanitizers; runs in the Release folder";
-#endif
   // Must-show 2: with kp = [90, 90] e1(4 s) is about 0.50, and pid_error_4s holds.
   const fs::path problem = ProblemsCopy("reproduce_kp90", "/controllers/pid/kp", Json::array({90, 90}));
   const fs::path out = problem.parent_path().parent_path() / "out";

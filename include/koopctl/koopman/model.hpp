@@ -156,6 +156,7 @@ class KoopmanModel {
   std::shared_ptr<const ConcatenatedDictionary> lift_, input_lift_;
   int delay_ = 0;
   MatrixX A_, B_, C_;
+  MatrixX CA_, CB_;  ///< C A and C B: AffineStep needs them at every control step (KFOSMC), so they are formed once
   nlohmann::json fit_;
   TimeOptions time_;
   std::vector<std::complex<double>> eigenvalues_;
