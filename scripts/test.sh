@@ -25,7 +25,8 @@ stage "release ctest" ctest --test-dir build --output-on-failure -j "$jobs"
 # to compile than -O2 -g, and a report still names file and line. A unity build: the heavy
 # headers are compiled once per batch of files. No benchmarks, no Python module, no package test
 # (a downstream project cannot link sanitized objects without the same flags). Every test runs
-# there; libFuzzer's coverage is only where input is read (cmake/fuzz_coverage_allowlist.txt).
+# there but the two whole reproductions (below); libFuzzer's coverage is only where input is read
+# (cmake/fuzz_coverage_allowlist.txt).
 # CMAKE_CXX_COMPILER_LAUNCHER (e.g. ccache) passes through for local runs; CI has none.
 stage "sanitizer configure" env CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_UNITY_BUILD=ON "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" \
@@ -33,5 +34,10 @@ stage "sanitizer configure" env CC=clang CXX=clang++ cmake -S . -B build-asan -D
   -DKOOPCTL_TEST_PACKAGE=OFF -DKOOPCTL_BUILD_BENCHMARKS=OFF \
   -DCMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-}"
 stage "sanitizer build" cmake --build build-asan -j "$jobs"
-stage "sanitizer ctest" ctest --test-dir build-asan --output-on-failure -j "$jobs"
+# The two tests that run the whole paper reproduction (twice, and once more with other gains) take
+# 430 s and 130 s under the sanitizers, most of this stage, and exercise no code that the smaller
+# simulate, identify and tune tests do not: they run in the Release stage above, not here.
+stage "sanitizer ctest" ctest --test-dir build-asan --output-on-failure -j "$jobs" \
+  -E '^app\.ReproduceTest\.(PaperStudyIsComputedConsistentAndRepeatable|PidGainsThatGiveHalfARadianMakeTheClaimHold)$'
+
 stage "fuzz" tests/fuzz/run.sh build-asan 30

@@ -4,55 +4,15 @@
 #include "koopctl/app/collect.hpp"
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/identify.hpp"
-#include "koopctl/control/controllers/kfosmc.hpp"
 #include "koopctl/core/resources.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/io/trajectory.hpp"
 #include "koopctl/report/metrics.hpp"
-#include "koopctl/sim/integrators.hpp"
 #include "koopctl/version.hpp"
 #include "guard.hpp"
 
 namespace koopctl::app {
 namespace {
-
-// The paper's KFOSMC on its own linear model dy/dt = K y + u (eqs. 34–42): RK4 with the input
-// held over each control period. Samples report y = (q, q̇) and the first N entries of u.
-sim::SimResult SimulateModelSpace(control::ModelSpaceKfosmc& law, const io::Problem& problem,
-                                  const std::vector<sim::Observer>& observers) {
-  const auto& o = problem.simulation;
-  law.Reset();
-  const Eigen::Index joints = problem.initial_state.q.size();
-  StateVec y(2 * joints);
-  y << problem.initial_state.q, problem.initial_state.dq;
-  std::vector<double> signals(law.SignalNames().size());
-  sim::SimResult result;
-  const long n = o.samples();
-  for (long k = 0; k <= n; ++k) {
-    const double t = k == n ? o.t_final : static_cast<double>(k) * o.control_period;
-    const sim::ReferenceSample ref = problem.reference->Eval(t);
-    const JointVec q = y.head(joints), dq = y.tail(joints);
-    const JointVec u = law.Compute({t, q, dq, ref.q, ref.dq, ref.ddq});
-    law.Signals(signals);
-    result.t_end = t;
-    result.q_final = q;
-    result.dq_final = dq;
-    if (!u.allFinite() || !y.allFinite()) {
-      result.status = sim::SimStatus::kDiverged;
-      result.message = "the model-space state or input became non-finite";
-      break;
-    }
-    for (const auto& observe : observers) observe({t, q, dq, u, u, ref, signals});
-    ++result.samples;
-    if (k == n) break;
-    const StateVec input = law.LastInput();
-    const auto f = [&](double, const StateVec& z) { return StateVec(law.K().lazyProduct(z) + input); };
-    const int m = o.substeps();
-    for (int j = 0; j < m; ++j) y = sim::Rk4Step(f, t, y, o.control_period / m);
-    result.integrator_steps += m;
-  }
-  return result;
-}
 
 io::Problem LoadProblemFromJson(const SimulateArgs& args, const io::LoadOptions& load) {
   Json json = args.problem_json;
@@ -96,15 +56,12 @@ RunOutcome RunController(const io::Problem& problem, io::NamedController& named)
   io::TrajectoryRecorder recorder(problem.plant->num_joints(), controller.SignalNames(), stride);
   report::MetricsAccumulator metrics(problem.error_times);
   const std::vector<sim::Observer> observers{metrics.AsObserver(), recorder.AsObserver()};
-  auto* model_space = dynamic_cast<control::ModelSpaceKfosmc*>(&controller);
-  const sim::SimResult result =
-      model_space ? SimulateModelSpace(*model_space, problem, observers)
-                  : sim::Simulate(*problem.plant, controller, *problem.reference,
-                                  *problem.disturbance, problem.initial_state, sim, observers);
+  const sim::SimResult result = sim::Simulate(*problem.plant, controller, *problem.reference,
+                                              *problem.disturbance, problem.initial_state, sim, observers);
   Json run;
   run["name"] = named.name;
   run["type"] = controller.type();
-  run["acts_on"] = model_space ? "model" : "arm";
+  run["acts_on"] = controller.LinearModel() ? "model" : "arm";
   if (const std::string note = controller.Note(); !note.empty()) run["note"] = note;
   run["status"] = sim::ToString(result.status);
   run["t_end"] = result.t_end;
@@ -155,6 +112,7 @@ Json SimulateInto(const SimulateArgs& args, io::OutputSet& out) {
   report["koopctl_version"] = kVersion;
   report["command"] = "simulate";
   report["problem"] = problem.json;
+  if (const auto warnings = problem.plant->warnings(); !warnings.empty()) report["warnings"] = warnings;
   report["runs"] = Json::array();
   for (auto& named : problem.controllers) {
     RunOutcome outcome = RunController(problem, named);

@@ -207,6 +207,7 @@ TuneOutput RunTuning(const TuneArgs& args) {
   report["koopctl_version"] = kVersion;
   report["command"] = "tune";
   report["problem"] = tuned;
+  if (const auto warnings = problem.plant->warnings(); !warnings.empty()) report["warnings"] = result["warnings"] = warnings;
   report["runs"] = Json::array({run.summary});
   // Wall times live apart from the results: everything else is the same for every thread count.
   result["timing"] = {{"threads", threads}, {"setup_seconds", setup_seconds}, {"tuning_seconds", tuning_seconds},

@@ -34,6 +34,13 @@ std::vector<std::string> SplitCommas(const std::string& text) {
   return out;
 }
 
+// A report's "warnings" (questionable but accepted input), one line each on stderr.
+void PrintWarnings(const koopctl::Json& report) {
+  for (const auto& w : report.value("warnings", koopctl::Json::array())) {
+    std::cerr << "koopctl: warning: " << koopctl::BoundMessage(w.get<std::string>()) << "\n";
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -129,7 +136,7 @@ int main(int argc, char** argv) {
   try {
     if (*sim) {
       simulate.controllers = SplitCommas(controllers);
-      koopctl::app::Simulate(simulate);
+      PrintWarnings(koopctl::app::Simulate(simulate));
     } else if (*col) {
       koopctl::app::Collect(collect);
     } else if (*idf) {
@@ -153,6 +160,7 @@ int main(int argc, char** argv) {
       if (*tune_seed_opt) tune.seed = koopctl::ParseSeed(tune_seed, "--seed");
       if (*tune_threads_opt) tune.threads = tune_threads;
       const auto result = koopctl::app::Tune(tune);
+      PrintWarnings(result);
       std::cout << "koopctl tune: " << result["status"].get<std::string>() << " after " << result["evaluations"]
                 << " evaluations, cost " << result["initial"]["cost"] << " -> " << result["best"]["cost"]
                 << (result["feasible"].get<bool>() ? "" : " (infeasible: no point met the constraints)") << "\n";

@@ -114,7 +114,7 @@ std::unique_ptr<Controller> Build(const FosmcSpec& spec, ConfigNode& block, cons
 }
 
 /// The paper's K, used as it is printed: a continuous-time generator on the lifted state (q, q̇).
-MatrixX ReadModelSpaceOperator(const Json& json, const std::string& source, int joints) {
+model::LinearPlant ReadModelSpaceOperator(const Json& json, const std::string& source, int joints) {
   ConfigNode node(json, source, "");
   ModelSpaceFile file;
   schema::Read(node, &file);
@@ -122,7 +122,7 @@ MatrixX ReadModelSpaceOperator(const Json& json, const std::string& source, int 
                        source << ": A: expected the " << 2 * joints << " x " << 2 * joints
                               << " operator K of the model space, got " << file.A.value.rows() << " x "
                               << file.A.value.cols());
-  return file.A.value;
+  return model::LinearPlant(file.A.value, source + ": A");
 }
 
 std::unique_ptr<Controller> Build(const KfosmcSpec& spec, ConfigNode& block, const ControllerContext& context) {

@@ -29,21 +29,6 @@ void ManipulatorPlant::DoSolveMass(PlantData* data, JointVec* rhs) const {
   data->llt.solveInPlace(*rhs);
 }
 
-JointVec ManipulatorPlant::Friction(const JointVec& dq) const {
-  // Frictionless until set_friction (which sizes the coefficients to the joint count).
-  if (friction_.viscous.size() != dq.size()) return JointVec::Zero(dq.size());
-  JointVec f(dq.size());
-  for (int i = 0; i < dq.size(); ++i) {
-    f[i] = friction_.viscous[i] * dq[i];
-    // Without Coulomb friction the tanh term is 0 · tanh(..) = 0: skip the libm call, which the
-    // inner loop would otherwise pay 10 times per control step.
-    if (friction_.coulomb[i] != 0) {
-      f[i] += friction_.coulomb[i] * std::tanh(dq[i] / friction_.smoothing_velocity);
-    }
-  }
-  return f;
-}
-
 JointVec ManipulatorPlant::Saturate(const JointVec& tau) const {
   if (!torque_limit_) return tau;
   return tau.cwiseMax(-*torque_limit_).cwiseMin(*torque_limit_);

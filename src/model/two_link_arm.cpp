@@ -57,6 +57,13 @@ Vec2 TwoLinkArm::Gravity2(const Vec2& q) const {
   return GravityAt(params_, std::sin(q[0]), std::sin(q[0] + q[1]));
 }
 
+Vec2 TwoLinkArm::Acceleration2(const Vec2& q, const Vec2& dq, const Vec2& tau, const Vec2& d) const {
+  const double s2 = std::sin(q[1]), c2 = std::cos(q[1]);
+  const Vec2 rhs = tau + d - BiasAt(params_, s2, dq) - GravityAt(params_, std::sin(q[0]), std::sin(q[0] + q[1])) -
+                   Friction(dq);
+  return MassMatrixAt(params_, c2).inverse() * rhs;
+}
+
 void TwoLinkArm::DoCompute(const JointVec& q, const JointVec& dq, PlantData* data) const {
   // sin and cos of q2 side by side: the compiler turns them into one sincos.
   const double s2 = std::sin(q[1]), c2 = std::cos(q[1]);

@@ -287,7 +287,7 @@ UrdfPlant::UrdfPlant(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) 
 int UrdfPlant::num_joints() const { return static_cast<int>(impl_->joint_names.size()); }
 std::vector<std::string> UrdfPlant::joint_names() const { return impl_->joint_names; }
 std::string UrdfPlant::description() const { return impl_->description; }
-const std::vector<std::string>& UrdfPlant::warnings() const { return impl_->warnings; }
+std::vector<std::string> UrdfPlant::warnings() const { return impl_->warnings; }
 JointVec UrdfPlant::effort_limits() const { return impl_->effort; }
 
 std::unique_ptr<ManipulatorPlant> UrdfPlant::Clone() const { return std::unique_ptr<UrdfPlant>(new UrdfPlant(*this)); }

@@ -3,8 +3,11 @@
 #include <array>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include "koopctl/core/error.hpp"
+#include "koopctl/model/linear_plant.hpp"
+#include "koopctl/model/two_link_arm.hpp"
 #include "koopctl/sim/integrators.hpp"
 
 namespace koopctl::sim {
@@ -63,15 +66,71 @@ Integrator ParseIntegrator(const std::string& text, const std::string& key) {
 
 namespace {
 
-bool Finite(const JointVec& v) { return v.allFinite(); }
+// The plant kinds the one loop below integrates. Each holds the input of the current control
+// period (Hold), gives the state derivative under it (Derivative), and says how the command
+// becomes that input (Apply).
 
-}  // namespace
+// Any manipulator, through its PlantData.
+struct ArmKind {
+  using State = StateVec;
+  static constexpr const char* kInput = "torque";
+  const model::ManipulatorPlant& plant;
+  const Disturbance& disturbance;
+  const bool disturbed;
+  const int joints;
+  const std::unique_ptr<model::PlantData> data = plant.CreateData();
+  const JointVec no_disturbance = JointVec::Zero(joints);
+  JointVec tau = JointVec::Zero(joints);
 
-SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& controller,
-                   const Reference& reference, const Disturbance& disturbance,
-                   const InitialState& x0, const SimOptions& options,
-                   const std::vector<Observer>& observers) {
-  options.Validate();
+  JointVec Apply(const JointVec& command) const { return plant.Saturate(command); }
+  void Hold(const JointVec& input) { tau = input; }
+  State Derivative(double s, const State& y) const {
+    State dy(2 * joints);
+    dy.head(joints) = y.tail(joints);
+    dy.tail(joints) = plant.Acceleration(y.head(joints), y.tail(joints), tau,
+                                         disturbed ? disturbance.Eval(s) : no_disturbance, data.get());
+    return dy;
+  }
+};
+
+// The paper's arm on fixed-size vectors: its closed form without a virtual call or a run-time
+// sized copy per right-hand side (issue 17: the general kind made the paper's PID run 1.3x
+// dearer). The same operations as ArmKind, so the same bits.
+struct TwoLinkKind {
+  using State = Eigen::Vector4d;
+  static constexpr const char* kInput = "torque";
+  const model::TwoLinkArm& arm;
+  const Disturbance& disturbance;
+  const bool disturbed;
+  Vec2 tau = Vec2::Zero();
+
+  JointVec Apply(const JointVec& command) const { return arm.Saturate(command); }
+  void Hold(const JointVec& input) { tau = input; }
+  State Derivative(double s, const State& y) const {
+    const Vec2 q = y.head<2>(), dq = y.tail<2>();
+    State dy;
+    dy << dq, arm.Acceleration2(q, dq, tau, disturbed ? Vec2(disturbance.Eval(s)) : Vec2::Zero());
+    return dy;
+  }
+};
+
+// A linear model dy/dt = K y + u (model/linear_plant.hpp): no limit, no disturbance.
+struct LinearKind {
+  using State = StateVec;
+  static constexpr const char* kInput = "input";
+  const model::LinearPlant& plant;
+  JointVec u = JointVec::Zero(plant.num_inputs());
+
+  JointVec Apply(const JointVec& command) const { return command; }
+  void Hold(const JointVec& input) { u = input; }
+  State Derivative(double, const State& y) const { return plant.Derivative(y, u); }
+};
+
+// The closed loop, once for every plant kind.
+template <class Kind>
+SimResult Loop(Kind& kind, int joints, control::Controller& controller, const Reference& reference,
+               const InitialState& start, const SimOptions& options, const std::vector<Observer>& observers) {
+  using State = typename Kind::State;
   controller.Reset();
   const long n = options.samples();
   const double T = options.control_period;
@@ -79,11 +138,7 @@ SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& co
   const double h = T / substeps;
 
   std::vector<double> signals(controller.SignalNames().size());
-  const int joints = plant.num_joints();
-  InitialState start = x0;  // one value stands for every joint, as in a problem file
-  schema::ResolveJointFields(&start, joints, "initial_state", plant.description());
-  const std::unique_ptr<model::PlantData> data = plant.CreateData();
-  StateVec x(2 * joints);
+  State x = State::Zero(2 * joints);
   x << start.q, start.dq;
   SimResult result;
   DormandPrinceState dopri;
@@ -91,39 +146,44 @@ SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& co
   // per control period); running out ends the run as diverged, with the reason.
   const DormandPrinceOptions dopri_options{options.rtol, options.atol, 1e-12,
                                            static_cast<long>(std::min(options.max_steps, kMaxCountableSteps))};
-
-  // Most runs have no disturbance: skip its virtual call at every RK4 stage (Eval would return 0).
-  const bool disturbed = dynamic_cast<const NoDisturbance*>(&disturbance) == nullptr;
-  JointVec tau = JointVec::Zero(joints);
-  const JointVec no_disturbance = JointVec::Zero(joints);
+  const auto f = [&kind](double s, const State& y) { return kind.Derivative(s, y); };
   for (long k = 0; k <= n; ++k) {
     // t_k = k T (not accumulated, so that the grid does not drift).
     const double t = k == n ? options.t_final : static_cast<double>(k) * T;
-    const JointVec q = x.head(joints), dq = x.tail(joints);
     const ReferenceSample ref = reference.Eval(t);
-    const JointVec tau_command = controller.Compute({t, q, dq, ref.q, ref.dq, ref.ddq});
+    const control::ControlInput in{t, x.head(joints), x.tail(joints), ref.q, ref.dq, ref.ddq};
+    const JointVec command = controller.Compute(in);
     controller.Signals(signals);
     result.t_end = t;
-    result.q_final = q;
-    result.dq_final = dq;
-    if (!Finite(tau_command)) {
+    // The state at the last sample passed to the observers, kept once the loop ends (not copied
+    // at every sample).
+    const auto keep_state = [&] {
+      result.q_final = in.q;
+      result.dq_final = in.dq;
+    };
+    if (!command.allFinite()) {
+      keep_state();
       result.status = SimStatus::kDiverged;
-      result.message = "controller returned a non-finite torque";
+      result.message = std::string("controller returned a non-finite ") + Kind::kInput;
       break;
     }
-    tau = plant.Saturate(tau_command);
-    const Sample sample{t, q, dq, tau, tau_command, ref, signals};
-    for (const auto& observe : observers) observe(sample);
+    const JointVec input = kind.Apply(command);
+    if constexpr (std::is_same_v<Kind, LinearKind>) {
+      // The linear plant's input has 2N entries; its first N are recorded as tau1..tauN.
+      const JointVec tau = input.head(joints), tau_command = command.head(joints);
+      const Sample sample{t, in.q, in.dq, tau, tau_command, ref, signals};
+      for (const auto& observe : observers) observe(sample);
+    } else {
+      const Sample sample{t, in.q, in.dq, input, command, ref, signals};
+      for (const auto& observe : observers) observe(sample);
+    }
     ++result.samples;
-    if (k == n) break;
+    if (k == n) {
+      keep_state();
+      break;
+    }
 
-    const auto f = [&](double s, const StateVec& y) {
-      StateVec dy(2 * joints);
-      dy.head(joints) = y.tail(joints);
-      dy.tail(joints) = plant.Acceleration(y.head(joints), y.tail(joints), tau,
-                                           disturbed ? disturbance.Eval(s) : no_disturbance, data.get());
-      return dy;
-    };
+    kind.Hold(input);
     const double t_next = static_cast<double>(k + 1) * T;
     bool step_ok = true;
     if (options.integrator == Integrator::kRk4) {
@@ -147,6 +207,7 @@ SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& co
         why << "|dq| exceeded max_velocity = " << options.max_velocity << " rad/s";
       }
       why << " between t = " << t << " and t = " << t_next << " s";
+      keep_state();
       result.status = SimStatus::kDiverged;
       result.message = why.str();
       result.t_end = t_next;
@@ -154,6 +215,31 @@ SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& co
     }
   }
   return result;
+}
+
+}  // namespace
+
+SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& controller,
+                   const Reference& reference, const Disturbance& disturbance,
+                   const InitialState& x0, const SimOptions& options,
+                   const std::vector<Observer>& observers) {
+  options.Validate();
+  const model::LinearPlant* linear = controller.LinearModel();
+  const int joints = linear ? linear->num_joints() : plant.num_joints();
+  InitialState start = x0;  // one value stands for every joint, as in a problem file
+  schema::ResolveJointFields(&start, joints, "initial_state", plant.description());
+  if (linear) {
+    LinearKind kind{*linear};
+    return Loop(kind, joints, controller, reference, start, options, observers);
+  }
+  // Most runs have no disturbance: skip its virtual call at every RK4 stage (Eval would return 0).
+  const bool disturbed = dynamic_cast<const NoDisturbance*>(&disturbance) == nullptr;
+  if (const auto* arm = dynamic_cast<const model::TwoLinkArm*>(&plant)) {
+    TwoLinkKind kind{*arm, disturbance, disturbed};
+    return Loop(kind, joints, controller, reference, start, options, observers);
+  }
+  ArmKind kind{plant, disturbance, disturbed, joints};
+  return Loop(kind, joints, controller, reference, start, options, observers);
 }
 
 }  // namespace koopctl::sim

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <memory>
 
-#include "koopctl/control/controllers/kfosmc.hpp"
 #include "koopctl/control/factory.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/koopman/model.hpp"
@@ -117,9 +116,6 @@ TuningProblem TuningProblem::Load(const TuningInput& input, const ModelRecipeRun
   };
   // The whole problem must build before we look inside the controller block.
   io::Problem nominal = io::LoadProblemJson(t.base_, t.path_, load);
-  KOOPCTL_THROW_UNLESS(dynamic_cast<control::ModelSpaceKfosmc*>(nominal.controllers.front().controller.get()) == nullptr,
-                       source << ": controllers." << t.controller_
-                              << ": a model-space kfosmc drives the paper's linear model, not the arm; it is not tuned");
   t.joints_ = nominal.plant->num_joints();
   t.options_.constraints = ExpandConstraints(t.options_.constraints, t.options_.location + ".constraints",
                                              t.joints_, nominal.plant->description());

@@ -69,6 +69,27 @@ TEST(CliSimulateTest, FosmcAtOneMillisecondIsReportedAsDiverged) {
   EXPECT_EQ(text.find("NaN"), std::string::npos);
 }
 
+TEST(CliSimulateTest, PrintsAndReportsThePlantsWarnings) {
+  // The PUMA 560's published inertias of links 1 and 3 violate the triangle inequality: accepted,
+  // said on stderr, and kept in the report. The paper's arm has none.
+  const auto dir = ScratchDir("warnings");
+  const auto r = RunCli("simulate " + SourcePath("problems/puma560.json") +
+                        " --controllers pid --set simulation.t_final=0.01 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;
+  EXPECT_NE(r.err.find("koopctl: warning: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("link 'link3'"), std::string::npos) << r.err;
+  const Json report = Json::parse(ReadText(dir / "report.json"));
+  ASSERT_EQ(report["warnings"].size(), 2u);
+  EXPECT_NE(report["warnings"][0].get<std::string>().find("triangle inequality"), std::string::npos);
+
+  const auto paper = ScratchDir("no_warnings");
+  const auto p = RunCli("simulate " + kPaper + " --controllers pid --set simulation.t_final=0.01 --out " + paper.string());
+  ASSERT_EQ(p.status, 0) << p.err;
+  EXPECT_TRUE(p.err.empty()) << p.err;
+  EXPECT_FALSE(Json::parse(ReadText(paper / "report.json")).contains("warnings"));
+}
+
 using testing::BadCase;
 
 class CliBadInputTest : public ::testing::TestWithParam<BadCase> {};

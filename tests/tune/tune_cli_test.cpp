@@ -46,6 +46,22 @@ TEST(TuneCli, TunedProblemReproducesTheTunedRun) {
 
 double Sum(const nlohmann::json& pair) { return pair[0].get<double>() + pair[1].get<double>(); }
 
+TEST(TuneCli, AModelSpaceKfosmcTunesLikeAnyController) {
+  // The linear model it drives is a plant kind of sim::Simulate, the one loop: tune has no case
+  // of its own for it, and its runs say that they act on the model.
+  const auto dir = ScratchDir("tune_cli_model_space");
+  const CliResult ok = RunCli("tune " + kProblem + " --controller kms --budget 6 --set simulation.t_final=2 --set " +
+                              "'controllers.kms={\"type\":\"kfosmc\",\"mode\":\"model_space\",\"kr\":10,\"model\":\"models/paper_K.json\"}'" +
+                              " --set 'tuning.kms={\"algorithm\":\"LN_BOBYQA\",\"parameters\":[{\"key\":\"kr\",\"lower\":1,\"upper\":50}]}'" +
+                              " --out " + dir.string());
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  const auto tune = nlohmann::json::parse(ReadText(dir / "tune.json"));
+  EXPECT_LE(tune["best"]["cost"].get<double>(), tune["initial"]["cost"].get<double>());
+  const auto report = nlohmann::json::parse(ReadText(dir / "report.json"));
+  EXPECT_EQ(report["runs"][0]["acts_on"], "model");
+  EXPECT_EQ(report["runs"][0]["status"], "ok");
+}
+
 TEST(TuneCli, SimulateOfTheTunedProblemReproducesEveryScenarioCost) {
   // Listed and sampled scenarios (payload, friction, initial state), a torque limit, a constraint.
   const auto dir = ScratchDir("tune_cli_scenarios");

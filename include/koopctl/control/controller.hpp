@@ -13,6 +13,9 @@
 
 #include "koopctl/core/types.hpp"
 
+namespace koopctl::model {
+class LinearPlant;
+}
 
 namespace koopctl::control {
 
@@ -42,6 +45,10 @@ class Controller {
   /// What a report must say about runs of this controller (e.g. that it acts on a model, not the
   /// arm, or that its law is not a sliding mode); empty when nothing.
   virtual std::string Note() const { return {}; }
+  /// The plant this controller drives instead of the arm, or nullptr (the arm). A controller with
+  /// one (the paper's model-space KFOSMC) returns that plant's input, model::LinearPlant::
+  /// num_inputs() entries, from Compute(); the simulator then integrates the linear plant.
+  virtual const model::LinearPlant* LinearModel() const { return nullptr; }
 
   /// The gains SetGain() changes on a built controller, by their problem-file keys (e.g. "kp").
   /// A tuner sets these between runs instead of rebuilding the controller from its file.

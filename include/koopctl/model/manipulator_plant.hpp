@@ -14,6 +14,7 @@
 // KDL's chain and solvers, whose buffers are mutable. Subclasses fill M, h and G (DoCompute); the
 // dynamics are written once here (Acceleration). Vectors are N long (core/types.hpp).
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -61,6 +62,9 @@ class ManipulatorPlant {
   /// Working data sized for this plant. Allocates; call once per run, not per step.
   virtual std::unique_ptr<PlantData> CreateData() const;
   virtual std::unique_ptr<ManipulatorPlant> Clone() const = 0;
+  /// What loading the plant found questionable but not wrong (a URDF body that violates the
+  /// triangle inequality), one line each; reports carry them and the CLI prints them.
+  virtual std::vector<std::string> warnings() const { return {}; }
 
   /// Fills data->M, data->h and data->G at (q, q̇).
   void Compute(const JointVec& q, const JointVec& dq, PlantData* data) const { DoCompute(q, dq, data); }
@@ -71,7 +75,9 @@ class ManipulatorPlant {
   /// Kinetic plus potential energy [J], for conservation checks.
   virtual double Energy(const JointVec& q, const JointVec& dq, PlantData* data) const = 0;
 
-  JointVec Friction(const JointVec& dq) const;
+  /// F(q̇) on N-vectors of any type (the 2-link arm's fixed Vec2 too).
+  template <class Vec>
+  Vec Friction(const Vec& dq) const;
   /// Clamps each joint to ±torque_limit (identity without a limit).
   JointVec Saturate(const JointVec& tau) const;
   /// q̈ = M⁻¹(sat(τ) + d - h - G - F), through `data` (no allocation).
@@ -108,6 +114,22 @@ class ManipulatorPlant {
   FrictionParams friction_;
   std::optional<JointVec> torque_limit_;
 };
+
+template <class Vec>
+Vec ManipulatorPlant::Friction(const Vec& dq) const {
+  // Frictionless until set_friction (which sizes the coefficients to the joint count).
+  if (friction_.viscous.size() != dq.size()) return Vec::Zero(dq.size());
+  Vec f(dq.size());
+  for (int i = 0; i < dq.size(); ++i) {
+    f[i] = friction_.viscous[i] * dq[i];
+    // Without Coulomb friction the tanh term is 0 · tanh(..) = 0: skip the libm call, which the
+    // inner loop would otherwise pay 10 times per control step.
+    if (friction_.coulomb[i] != 0) {
+      f[i] += friction_.coulomb[i] * std::tanh(dq[i] / friction_.smoothing_velocity);
+    }
+  }
+  return f;
+}
 
 /// A shared plant with data of its own, for a controller's nominal model: copying it (a
 /// controller's Clone()) makes new data instead of sharing the old, so that clones can run on

@@ -59,6 +59,9 @@ class TwoLinkArm final : public ManipulatorPlant {
   Mat2 MassMatrix2(const Vec2& q) const;
   Vec2 Bias2(const Vec2& q, const Vec2& dq) const;
   Vec2 Gravity2(const Vec2& q) const;
+  /// q̈ = M⁻¹(τ + d - h - G - F) for a torque τ already saturated: the simulator's 2-joint kernel
+  /// (sim/simulation.cpp). The same operations as Acceleration(), so the same bits.
+  Vec2 Acceleration2(const Vec2& q, const Vec2& dq, const Vec2& tau, const Vec2& d) const;
 
   const TwoLinkArmParams& params() const { return params_; }
 

@@ -52,7 +52,7 @@ class UrdfPlant final : public ManipulatorPlant {
   double Energy(const JointVec& q, const JointVec& dq, PlantData* data) const override;
 
   /// Warnings found while loading (the triangle inequality), one line each.
-  const std::vector<std::string>& warnings() const;
+  std::vector<std::string> warnings() const override;
   /// Each moving joint's <limit effort> [N·m] (0 where the file gives none).
   JointVec effort_limits() const;
 

@@ -66,13 +66,14 @@ struct SimOptions {
 
 Integrator ParseIntegrator(const std::string& text, const std::string& key);
 
-/// One control sample, as seen by the observers.
+/// One control sample, as seen by the observers. It refers to the loop's values (valid during the
+/// observer call only: copy what you keep), so that passing it on copies nothing.
 struct Sample {
   double t;
-  JointVec q, dq;
-  JointVec tau;          ///< torque applied to the plant (after saturation)
-  JointVec tau_command;  ///< torque the controller asked for
-  ReferenceSample ref;
+  const JointVec &q, &dq;
+  const JointVec& tau;          ///< torque applied to the plant (after saturation)
+  const JointVec& tau_command;  ///< torque the controller asked for
+  const ReferenceSample& ref;
   std::span<const double> signals;  ///< the controller's extra signals at this sample
 };
 
@@ -104,7 +105,8 @@ struct InitialState {
 };
 
 /// Runs the closed loop. The controller is Reset() first; x0, the reference and the disturbance
-/// have the plant's joint count. The plant is only read: its working data are made here, so one
+/// have the plant's joint count. A controller with a LinearModel() drives that linear plant instead
+/// of `plant` (no saturation, no disturbance; the samples' tau are the first N entries of its input). The plant is only read: its working data are made here, so one
 /// plant serves any number of concurrent runs. The loop allocates nothing per step (observers
 /// aside). Throws InputError if options are invalid.
 SimResult Simulate(const model::ManipulatorPlant& plant, control::Controller& controller,

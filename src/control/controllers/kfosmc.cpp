@@ -146,9 +146,18 @@ void Kfosmc::SetGain(const std::string& name, int joint, double value, const std
   params_ = p;
 }
 
-ModelSpaceKfosmc::ModelSpaceKfosmc(const FosmcParams& params, const MatrixX& K, double period)
-    : K_(K), surface_(Broadcast(params.SizedTo(static_cast<int>(K.rows() / 2), "the model space")), period),
-      u_(StateVec::Zero(K.rows())) {}
+ModelSpaceKfosmc::ModelSpaceKfosmc(const FosmcParams& params, model::LinearPlant model, double period)
+    : params_(params.SizedTo(model.num_joints(), "the model space")),
+      model_(std::move(model)),
+      surface_(Broadcast(params_), period) {}
+
+void ModelSpaceKfosmc::SetGain(const std::string& name, int joint, double value, const std::string& where) {
+  FosmcParams p = params_;
+  if (!p.SetGain(name, joint, value, where)) Controller::SetGain(name, joint, value, where);
+  p.Validate(where);
+  surface_.SetParams(Broadcast(p));
+  params_ = p;
+}
 
 JointVec ModelSpaceKfosmc::Compute(const ControlInput& in) {
   const Eigen::Index n = in.q.size();
@@ -165,14 +174,10 @@ JointVec ModelSpaceKfosmc::Compute(const ControlInput& in) {
   const StateVec w0 = at_zero.Update(e, StateVec::Zero(2 * n), e);
   const StateVec J = at_one.Update(e, StateVec::Ones(2 * n), e) - w0;
   const StateVec de = -w0.cwiseQuotient(StateVec::Ones(2 * n) + J);
-  u_ = dy_d - K_.lazyProduct(y) + surface_.Update(e, de, e);  // eqs. (40)–(42), corrected unless "paper"
-  return u_.head(n);
+  return dy_d - model_.K().lazyProduct(y) + surface_.Update(e, de, e);  // eqs. (40)–(42), corrected unless "paper"
 }
 
-void ModelSpaceKfosmc::Reset() {
-  surface_.Reset();
-  u_.setZero(K_.rows());
-}
+void ModelSpaceKfosmc::Reset() { surface_.Reset(); }
 
 std::string ModelSpaceKfosmc::Note() const {
   std::string note =
@@ -183,10 +188,10 @@ std::string ModelSpaceKfosmc::Note() const {
   return caveat.empty() ? note : note + "; " + caveat;
 }
 
-std::vector<std::string> ModelSpaceKfosmc::SignalNames() const { return SurfaceNames(K_.rows()); }
+std::vector<std::string> ModelSpaceKfosmc::SignalNames() const { return SurfaceNames(model_.num_inputs()); }
 
 void ModelSpaceKfosmc::Signals(std::span<double> out) const {
-  for (Eigen::Index i = 0; i < K_.rows(); ++i) out[static_cast<size_t>(i)] = surface_.s()[i];
+  for (int i = 0; i < model_.num_inputs(); ++i) out[static_cast<size_t>(i)] = surface_.s()[i];
 }
 
 }  // namespace koopctl::control

@@ -26,6 +26,7 @@
 #include "koopctl/control/controller.hpp"
 #include "koopctl/control/controllers/fosmc.hpp"
 #include "koopctl/koopman/model.hpp"
+#include "koopctl/model/linear_plant.hpp"
 
 namespace koopctl::control {
 
@@ -65,12 +66,12 @@ class Kfosmc final : public Controller {
 
 class ModelSpaceKfosmc final : public Controller {
  public:
-  /// `K` is 2N x 2N, the lifted state y = (q1..qN, dq1..dqN) and y_d = (q_d, q̇_d); `params`
+  /// `model` is dy/dt = K y + u over y = (q1..qN, dq1..dqN), with y_d = (q_d, q̇_d); `params`
   /// sized to the N joints.
-  ModelSpaceKfosmc(const FosmcParams& params, const MatrixX& K, double period);
+  ModelSpaceKfosmc(const FosmcParams& params, model::LinearPlant model, double period);
 
-  /// The model-space input for lifted state y (in.q, in.dq) and the reference; the first N
-  /// entries are returned, all 2N by LastInput().
+  /// The model-space input u (2N entries, one per state of the model) for state y = (in.q, in.dq)
+  /// and the reference.
   JointVec Compute(const ControlInput& in) override;
   void Reset() override;
   std::unique_ptr<Controller> Clone() const override {
@@ -80,14 +81,15 @@ class ModelSpaceKfosmc final : public Controller {
   std::vector<std::string> SignalNames() const override;
   void Signals(std::span<double> out) const override;
   std::string Note() const override;
-
-  const MatrixX& K() const { return K_; }
-  const StateVec& LastInput() const { return u_; }
+  const model::LinearPlant* LinearModel() const override { return &model_; }
+  /// The FOSMC gains, per joint (joint i's gains act on y_i and y_{i+N}).
+  std::vector<std::string> GainNames() const override { return FosmcParams::GainNames(); }
+  void SetGain(const std::string& name, int joint, double value, const std::string& where) override;
 
  private:
-  MatrixX K_;
+  FosmcParams params_;  // sized to the N joints
+  model::LinearPlant model_;
   FractionalSurface surface_;
-  StateVec u_;
 };
 
 }  // namespace koopctl::control
