@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -87,52 +88,79 @@ Json FromPython(py::handle h, const std::string& where) {
 
 // --- data ----------------------------------------------------------------------------------------
 
-// A dict of column name -> 1-D array as a table, like one CSV file.
-CsvTable TableFromDict(const py::dict& columns, const std::string& source) {
-  CsvTable table;
-  table.source = source;
-  for (const auto& [key, value] : columns) {
-    KOOPCTL_THROW_UNLESS(py::isinstance<py::str>(key), source << ": expected column names (str), got "
-                                                              << py::repr(key).cast<std::string>());
-    const std::string name = key.cast<std::string>();
-    const auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-    KOOPCTL_THROW_UNLESS(array && array.ndim() == 1, source << ", column " << name
-                                                            << ": expected a 1-D array of numbers");
-    table.header.push_back(name);
-    table.columns.emplace_back(array.data(), array.data() + array.size());
-    KOOPCTL_THROW_UNLESS(table.columns.back().size() == table.columns.front().size(),
-                         source << ", column " << name << ": expected " << table.columns.front().size()
-                                << " values like column " << table.header.front() << ", got "
-                                << table.columns.back().size());
-  }
-  KOOPCTL_THROW_UNLESS(!table.header.empty() && !table.columns.front().empty(), source << ": no data");
-  for (long r = 1; r <= static_cast<long>(table.columns.front().size()); ++r) table.lines.push_back(r);
-  return table;
-}
-
-// `data`: a path, a dict of columns, or a list of either (one table per file or episode).
-std::vector<CsvTable> Tables(py::handle data) {
-  std::vector<py::handle> items;
-  if (py::isinstance<py::list>(data) || py::isinstance<py::tuple>(data)) {
-    for (const auto& item : data) items.push_back(item);
-  } else {
-    items.push_back(data);
-  }
-  KOOPCTL_THROW_UNLESS(!items.empty(), "data: expected a path, a dict of columns, or a list of them");
-  std::vector<CsvTable> tables;
-  for (size_t i = 0; i < items.size(); ++i) {
-    const std::string source = items.size() == 1 ? "data" : "data[" + std::to_string(i) + "]";
-    if (py::isinstance<py::dict>(items[i])) {
-      tables.push_back(TableFromDict(items[i].cast<py::dict>(), source));
-    } else if (py::isinstance<py::str>(items[i]) || py::hasattr(items[i], "__fspath__")) {
-      tables.push_back(io::ReadDataTable(py::module_::import("os").attr("fspath")(items[i]).cast<std::string>()));
+// Trajectory data given from Python: each item a file to read or a dict of numpy arrays, read
+// where they are (io::TableView). The arrays are held here while the views read them; the files
+// are read by Resolve, which touches no Python object (so the GIL can be released around it).
+class Data {
+ public:
+  // `data`: a path, a dict of columns, or a list of either (one table per file or episode).
+  explicit Data(py::handle data) {
+    std::vector<py::handle> items;
+    if (py::isinstance<py::list>(data) || py::isinstance<py::tuple>(data)) {
+      for (const auto& item : data) items.push_back(item);
     } else {
-      KOOPCTL_THROW(source << ": expected a path or a dict of column name -> array, got "
-                           << py::repr(items[i]).cast<std::string>());
+      items.push_back(data);
+    }
+    KOOPCTL_THROW_UNLESS(!items.empty(), "data: expected a path, a dict of columns, or a list of them");
+    for (size_t i = 0; i < items.size(); ++i) {
+      const std::string source = items.size() == 1 ? "data" : "data[" + std::to_string(i) + "]";
+      if (py::isinstance<py::dict>(items[i])) {
+        views_.push_back(ViewOf(items[i].cast<py::dict>(), source));
+        paths_.emplace_back();
+      } else if (py::isinstance<py::str>(items[i]) || py::hasattr(items[i], "__fspath__")) {
+        views_.emplace_back();
+        paths_.push_back(py::module_::import("os").attr("fspath")(items[i]).cast<std::string>());
+      } else {
+        KOOPCTL_THROW(source << ": expected a path or a dict of column name -> array, got "
+                             << py::repr(items[i]).cast<std::string>());
+      }
     }
   }
-  return tables;
-}
+
+  // Reads the files, in order; the views stay valid while this object lives.
+  const std::vector<io::TableView>& Resolve() {
+    for (size_t i = 0; i < paths_.size(); ++i) {
+      if (paths_[i].empty()) continue;
+      files_.push_back(io::ReadDataTable(paths_[i]));
+      views_[i] = io::TableView::Of(files_.back());
+    }
+    return views_;
+  }
+
+ private:
+  // A dict of column name -> 1-D array, like one CSV file. A float64 array is read in place,
+  // strided or not (X[:, i] of a matrix); any other array is converted once.
+  io::TableView ViewOf(const py::dict& columns, const std::string& source) {
+    io::TableView view;
+    view.source = source;
+    for (const auto& [key, value] : columns) {
+      KOOPCTL_THROW_UNLESS(py::isinstance<py::str>(key), source << ": expected column names (str), got "
+                                                                << py::repr(key).cast<std::string>());
+      const std::string name = key.cast<std::string>();
+      auto array = py::array_t<double, py::array::forcecast>::ensure(value);
+      if (array && array.ndim() == 1 && array.strides(0) % static_cast<py::ssize_t>(sizeof(double)) != 0) {
+        array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array);
+      }
+      KOOPCTL_THROW_UNLESS(array && array.ndim() == 1, source << ", column " << name
+                                                              << ": expected a 1-D array of numbers");
+      view.header.push_back(name);
+      view.columns.push_back({array.data(), static_cast<long>(array.size()),
+                              static_cast<long>(array.strides(0) / static_cast<py::ssize_t>(sizeof(double)))});
+      keep_.push_back(std::move(array));
+      KOOPCTL_THROW_UNLESS(view.columns.back().size == view.columns.front().size,
+                           source << ", column " << name << ": expected " << view.columns.front().size
+                                  << " values like column " << view.header.front() << ", got "
+                                  << view.columns.back().size);
+    }
+    KOOPCTL_THROW_UNLESS(!view.header.empty() && view.columns.front().size > 0, source << ": no data");
+    return view;
+  }
+
+  std::vector<py::object> keep_;
+  std::vector<std::string> paths_;  // empty for a dict
+  std::vector<io::TableView> views_;
+  std::deque<CsvTable> files_;      // a deque: the views hold on to its tables' columns
+};
 
 // A config given as a dict or as a path to a JSON file: (json, name for messages).
 std::pair<Json, std::string> ConfigJson(py::handle config, const std::string& what) {
@@ -153,7 +181,10 @@ py::dict Simulate(py::handle problem, std::vector<std::string> controllers, std:
   } else {
     args.problem = py::module_::import("os").attr("fspath")(problem).cast<std::string>();
   }
-  app::SimulateOutput output = app::RunSimulation(args);
+  app::SimulateOutput output = [&] {
+    py::gil_scoped_release release;  // no Python object is touched while it runs
+    return app::RunSimulation(args);
+  }();
   py::dict report = ToPython(output.report).cast<py::dict>();
   // Each run's trajectory as columns, parsed from the very CSV text `simulate` would write.
   for (auto run : report["runs"]) {
@@ -173,18 +204,24 @@ py::dict Simulate(py::handle problem, std::vector<std::string> controllers, std:
 std::shared_ptr<Model> Identify(py::handle data, py::handle config) {
   const auto [json, source] = ConfigJson(config, "config");
   const auto parsed = koopman::IdentifyConfig::FromJson(json, source);
-  const koopman::Trajectories trajectories =
-      io::TrajectoriesFromTables(Tables(data), app::StateColumns(parsed), app::InputColumns(parsed), parsed.time);
+  Data tables(data);
+  py::gil_scoped_release release;  // from here on C++ objects only: threads identify in parallel
+  const koopman::Trajectories trajectories = io::TrajectoriesFromViews(
+      tables.Resolve(), app::StateColumns(parsed), app::InputColumns(parsed), parsed.time);
   const Json model = app::ModelReport(koopman::Identify(trajectories, parsed));
   return std::make_shared<Model>(Model::FromJson(model, "identified model"));
 }
 
 py::dict Validate(const Model& model, py::handle data, const std::vector<int>& horizons) {
-  const koopman::Trajectories trajectories = io::TrajectoriesFromTables(
-      Tables(data), model.state_names(), model.input_names(), model.time());
-  app::RequireModelStep(trajectories, model, "model");
-  KOOPCTL_THROW_UNLESS(!horizons.empty(), "horizons: expected at least one horizon");
-  const Json report = koopman::Validate(model, trajectories, horizons).ToJson();
+  Data tables(data);
+  const Json report = [&] {
+    py::gil_scoped_release release;
+    const koopman::Trajectories trajectories = io::TrajectoriesFromViews(
+        tables.Resolve(), model.state_names(), model.input_names(), model.time());
+    app::RequireModelStep(trajectories, model, "model");
+    KOOPCTL_THROW_UNLESS(!horizons.empty(), "horizons: expected at least one horizon");
+    return koopman::Validate(model, trajectories, horizons).ToJson();
+  }();
   return ToPython(report).cast<py::dict>();
 }
 
@@ -198,7 +235,10 @@ py::dict Tune(py::handle problem, const std::string& controller, std::optional<l
   args.overrides = std::move(overrides);
   args.threads = threads;
   args.quiet = true;
-  app::TuneOutput output = app::RunTuning(args);
+  app::TuneOutput output = [&] {
+    py::gil_scoped_release release;
+    return app::RunTuning(args);
+  }();
   py::dict result = ToPython(output.result).cast<py::dict>();
   result["tuned_problem"] = ToPython(output.tuned_problem);
   return result;

@@ -139,18 +139,34 @@ class KoopmanEstimator:
         return config
 
     def _tables(self, X, U, episodes, config):
+        # One table per episode, in order of first appearance, each the episode's rows in order.
+        # The columns are views of X and U (koopctl reads strided arrays in place): an episode
+        # that is one run of rows is a slice; rows scattered over runs are gathered once.
         import numpy as np
         X = np.asarray(X, dtype=float)
         U = np.zeros((X.shape[0], 0)) if U is None else np.asarray(U, dtype=float).reshape(X.shape[0], -1)
-        ids = np.zeros(X.shape[0], dtype=int) if episodes is None else np.asarray(episodes)
+        if episodes is None:
+            spans = [slice(0, X.shape[0])]
+        else:
+            ids = np.asarray(episodes).reshape(-1)
+            starts = np.flatnonzero(ids[1:] != ids[:-1]) + 1 if ids.size else np.zeros(0, dtype=int)
+            values, first = np.unique(ids, return_index=True)
+            if len(values) == len(starts) + 1:  # every episode one run of rows
+                bounds = np.concatenate(([0], starts, [ids.size]))
+                spans = [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:])]
+            else:
+                order = np.argsort(ids, kind="stable")  # rows of each id, in order
+                counts = np.bincount(np.searchsorted(values, ids), minlength=len(values))
+                ends = np.cumsum(counts)
+                spans = [order[ends[i] - counts[i]:ends[i]] for i in np.argsort(first)]
         tables = []
-        for e in dict.fromkeys(ids.tolist()):  # episodes in order of appearance
-            rows = ids == e
-            table = {"t": np.arange(int(rows.sum())) * float(self.dt)}
+        for rows in spans:
+            xs, us = X[rows], U[rows]
+            table = {"t": np.arange(xs.shape[0]) * float(self.dt)}
             for i, name in enumerate(config["state"]):
-                table[name] = X[rows, i]
+                table[name] = xs[:, i]
             for j, name in enumerate(config.get("input", [])):
-                table[name] = U[rows, j]
+                table[name] = us[:, j]
             tables.append(table)
         return tables
 

@@ -1,9 +1,14 @@
 #include "koopctl/core/csv.hpp"
 
+#include <sys/mman.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <cstring>
+#include <exception>
 #include <set>
 
 #include "koopctl/core/config.hpp"
@@ -51,66 +56,204 @@ bool CsvTable::HasColumn(const std::string& name) const {
 
 namespace {
 
-CsvTable ParseCsvStream(std::istream& in, std::string source) {
-  CsvTable table;
-  table.source = std::move(source);
-  std::string line;
-  long line_no = 0;
-  bool have_header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    // A UTF-8 byte-order mark (spreadsheet exports write one) is not part of the first name.
-    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
-    const std::string_view view = Trim(line);
-    if (!have_header) {
-      if (view.empty() || view.front() == '#') continue;
-      std::set<std::string> seen;
-      for (auto cell : Split(view)) {
-        const std::string name(Trim(cell));
-        KOOPCTL_THROW_UNLESS(!name.empty(), table.source << ": line " << line_no
-                                                         << ": empty column name in the header");
-        KOOPCTL_THROW_UNLESS(seen.insert(name).second, table.source << ": line " << line_no
-                                                                    << ": duplicate column \""
-                                                                    << Echo(name) << "\"");
-        table.header.push_back(name);
+// The parser reads the text in place: lines are views into it, cells are parsed where they stand
+// (std::from_chars, no per-cell allocation), and the body is cut at line ends into chunks of about
+// kChunkBytes parsed in parallel. The chunks depend on the text only, and a chunk's rows land at
+// their place in file order, so the table is the same for any thread count; the first error in
+// file order is the one thrown.
+constexpr size_t kChunkBytes = size_t{1} << 20;
+
+// A line's end (its '\n', or the end of the text).
+size_t LineEnd(std::string_view text, size_t from) {
+  const void* nl = from < text.size() ? std::memchr(text.data() + from, '\n', text.size() - from) : nullptr;
+  return nl ? static_cast<size_t>(static_cast<const char*>(nl) - text.data()) : text.size();
+}
+
+class Body {
+ public:
+  Body(CsvTable* table, std::string_view text) : table_(*table), text_(text) {
+    for (auto& column : table->columns) columns_.push_back(column.data());
+  }
+
+  // Parses the line that starts at `pos` into row `row` of the columns, unless it is blank
+  // (only ' ', '\t', '\r'); returns whether it held a row, and sets `next` to the next line's
+  // start. The fast path accepts only what the checks below accept and gives the same doubles;
+  // anything else (a blank line too) takes the checks.
+  bool Line(size_t pos, long line_no, size_t row, size_t* next) const {
+    const char* p = text_.data() + pos;
+    const char* const end = text_.data() + text_.size();
+    const size_t n = columns_.size();
+    for (size_t c = 0; c < n; ++c) {
+      while (p < end && (*p == ' ' || *p == '\t')) ++p;
+      double v = 0;
+      const auto [ptr, ec] = std::from_chars(p, end, v);
+      if (ec != std::errc() || !std::isfinite(v)) return Checked(pos, line_no, row, next);
+      columns_[c][row] = v;
+      p = ptr;
+      while (p < end && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
+      if (c + 1 < n) {
+        if (p == end || *p != ',') return Checked(pos, line_no, row, next);
+        ++p;
       }
-      table.columns.resize(table.header.size());
-      have_header = true;
-      continue;
     }
-    if (view.empty()) continue;
+    if (p != end && *p != '\n') return Checked(pos, line_no, row, next);
+    *next = static_cast<size_t>(p - text_.data()) + 1;
+    return true;
+  }
+
+ private:
+  // The line as the reader has always read it: trimmed, blank or a row; of a row, the cell count
+  // is checked first, then each cell in order.
+  bool Checked(size_t pos, long line_no, size_t row, size_t* next) const {
+    const size_t nl = LineEnd(text_, pos);
+    *next = nl + 1;
+    const std::string_view view = Trim(text_.substr(pos, nl - pos));
+    if (view.empty()) return false;
     const auto cells = Split(view);
-    KOOPCTL_THROW_UNLESS(cells.size() == table.header.size(),
-                         table.source << ": line " << line_no << ": expected "
-                                      << table.header.size() << " cells like the header, got "
-                                      << cells.size());
+    KOOPCTL_THROW_UNLESS(cells.size() == table_.header.size(),
+                         table_.source << ": line " << line_no << ": expected " << table_.header.size()
+                                       << " cells like the header, got " << cells.size());
     for (size_t c = 0; c < cells.size(); ++c) {
       const std::string_view cell = Trim(cells[c]);
       double v = 0;
       const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
       KOOPCTL_THROW_UNLESS(ec == std::errc() && ptr == cell.data() + cell.size() && std::isfinite(v),
-                           table.source << ": line " << line_no << ", column " << table.header[c]
-                                        << ": expected a finite number, got \"" << Echo(cell) << "\"");
-      table.columns[c].push_back(v);
+                           table_.source << ": line " << line_no << ", column " << table_.header[c]
+                                         << ": expected a finite number, got \"" << Echo(cell) << "\"");
+      columns_[c][row] = v;
     }
-    table.lines.push_back(line_no);
+    return true;
+  }
+
+  const CsvTable& table_;
+  std::string_view text_;
+  std::vector<double*> columns_;
+};
+
+// One chunk of the body: [begin, end) of the text, whole lines.
+struct Chunk {
+  size_t begin = 0, end = 0;
+  long lines = 0;        // newlines in it
+  long first_line = 0;   // the file line of its first line
+  size_t first_row = 0;  // where its rows go: one place per line before it (blank lines left out later)
+  size_t rows = 0;       // rows parsed
+  std::exception_ptr error;
+};
+
+// v.resize(n), on huge pages where the kernel has them on request: a 400k-row table is 26 MB,
+// and faulting it in 4 KB pages costs more than parsing the numbers into it.
+template <class T>
+void Allocate(std::vector<T>* v, size_t n) {
+  v->reserve(n);
+  constexpr uintptr_t kHuge = uintptr_t{2} << 20;
+  const auto begin = (reinterpret_cast<uintptr_t>(v->data()) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<uintptr_t>(v->data() + n)) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+  v->resize(n);
+}
+
+// A chunk's newlines; an unsigned count per 256-byte block, so that the loop vectorizes.
+long Newlines(std::string_view text, const Chunk& chunk) {
+  long total = 0;
+  for (size_t block = chunk.begin; block < chunk.end; block += 256) {
+    unsigned n = 0;
+    const size_t end = std::min(chunk.end, block + 256);
+    for (size_t i = block; i < end; ++i) n += text[i] == '\n';
+    total += n;
+  }
+  return total;
+}
+
+void ParseChunk(const Body& body, long* lines, Chunk* chunk) {
+  try {
+    long line_no = chunk->first_line;
+    size_t row = chunk->first_row;
+    for (size_t pos = chunk->begin; pos < chunk->end; ++line_no) {
+      if (body.Line(pos, line_no, row, &pos)) lines[row++] = line_no;
+    }
+    chunk->rows = row - chunk->first_row;
+  } catch (...) {
+    chunk->error = std::current_exception();
+  }
+}
+
+CsvTable ParseCsvText(std::string_view text, std::string source) {
+  CsvTable table;
+  table.source = std::move(source);
+  // A UTF-8 byte-order mark (spreadsheet exports write one) is not part of the first name.
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  long line_no = 0;
+  size_t pos = 0;
+  bool have_header = false;
+  while (!have_header && pos < text.size()) {
+    ++line_no;
+    const size_t nl = LineEnd(text, pos);
+    const std::string_view view = Trim(text.substr(pos, nl - pos));
+    pos = nl + 1;
+    if (view.empty() || view.front() == '#') continue;
+    std::set<std::string> seen;
+    for (auto cell : Split(view)) {
+      const std::string name(Trim(cell));
+      KOOPCTL_THROW_UNLESS(!name.empty(), table.source << ": line " << line_no
+                                                       << ": empty column name in the header");
+      KOOPCTL_THROW_UNLESS(seen.insert(name).second, table.source << ": line " << line_no
+                                                                  << ": duplicate column \""
+                                                                  << Echo(name) << "\"");
+      table.header.push_back(name);
+    }
+    have_header = true;
   }
   KOOPCTL_THROW_UNLESS(have_header, table.source << ": no header row");
-  KOOPCTL_THROW_UNLESS(table.rows() > 0, table.source << ": no data rows after the header");
+  // Chunks of whole lines. A first pass counts each chunk's lines (in parallel), so that every
+  // chunk knows its first line's number and where its rows go.
+  std::vector<Chunk> chunks;
+  for (size_t begin = std::min(pos, text.size()); begin < text.size();) {
+    const size_t end = begin + kChunkBytes >= text.size() ? text.size()
+                                                          : std::min(text.size(), LineEnd(text, begin + kChunkBytes) + 1);
+    chunks.push_back(Chunk{begin, end});
+    begin = end;
+  }
+  tbb::parallel_for(size_t{0}, chunks.size(), [&](size_t i) { chunks[i].lines = Newlines(text, chunks[i]); });
+  size_t places = 0;
+  for (auto& chunk : chunks) {
+    chunk.first_line = line_no + 1, chunk.first_row = places;
+    line_no += chunk.lines, places += static_cast<size_t>(chunk.lines);
+  }
+  places += chunks.empty() || text.back() == '\n' ? 0 : 1;  // a last line without a newline
+  table.columns.resize(table.header.size());
+  for (auto& column : table.columns) Allocate(&column, places);
+  Allocate(&table.lines, places);
+  const Body body(&table, text);
+  tbb::parallel_for(size_t{0}, chunks.size(), [&](size_t i) { ParseChunk(body, table.lines.data(), &chunks[i]); });
+  for (const auto& chunk : chunks) {
+    if (chunk.error) std::rethrow_exception(chunk.error);
+  }
+  // Blank lines took no row: close the gaps they left, in file order (rows only move down).
+  size_t rows = 0;
+  for (const auto& chunk : chunks) {
+    if (chunk.first_row != rows) {
+      for (auto& column : table.columns) {
+        std::copy_n(column.begin() + static_cast<long>(chunk.first_row), chunk.rows, column.begin() + static_cast<long>(rows));
+      }
+      std::copy_n(table.lines.begin() + static_cast<long>(chunk.first_row), chunk.rows,
+                  table.lines.begin() + static_cast<long>(rows));
+    }
+    rows += chunk.rows;
+  }
+  KOOPCTL_THROW_UNLESS(rows > 0, table.source << ": no data rows after the header");
+  for (auto& column : table.columns) column.resize(rows);
+  table.lines.resize(rows);
   return table;
 }
 
 }  // namespace
 
 CsvTable ReadCsv(const std::filesystem::path& path) {
-  std::istringstream in(ReadInputFile(path));
-  return ParseCsvStream(in, path.string());
+  const InputFileMap file(path);
+  return ParseCsvText(file.text(), path.string());
 }
 
-CsvTable ParseCsv(const std::string& text, std::string source) {
-  std::istringstream in(text);
-  return ParseCsvStream(in, std::move(source));
-}
+CsvTable ParseCsv(const std::string& text, std::string source) { return ParseCsvText(text, std::move(source)); }
 
 std::string FormatDouble(double v) {
   char buffer[32];

@@ -1,6 +1,7 @@
 #include "koopctl/core/input_file.hpp"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -45,6 +46,7 @@ class RegularFile {
   RegularFile& operator=(const RegularFile&) = delete;
 
   std::uintmax_t size() const { return size_; }
+  int fd() const { return fd_; }
 
   std::string ReadAll() const {
     CheckMemory(static_cast<double>(size_), path_.string(), "reading the file");
@@ -70,6 +72,25 @@ class RegularFile {
 }  // namespace
 
 void RequireRegularFile(const std::filesystem::path& path) { RegularFile file(path); }
+
+InputFileMap::InputFileMap(const std::filesystem::path& path) {
+  RegularFile file(path);
+  CheckMemory(static_cast<double>(file.size()), path.string(), "reading the file");
+  if (file.size() > 0) {
+    void* map = ::mmap(nullptr, static_cast<size_t>(file.size()), PROT_READ, MAP_PRIVATE | MAP_POPULATE, file.fd(), 0);
+    if (map != MAP_FAILED) {
+      map_ = map, map_size_ = static_cast<size_t>(file.size());
+      text_ = std::string_view(static_cast<const char*>(map_), map_size_);
+      return;
+    }
+  }
+  read_ = file.ReadAll();
+  text_ = read_;
+}
+
+InputFileMap::~InputFileMap() {
+  if (map_) ::munmap(map_, map_size_);
+}
 
 std::uintmax_t InputFileSize(const std::filesystem::path& path) { return RegularFile(path).size(); }
 

@@ -1,11 +1,16 @@
 #include "koopctl/io/trajectory.hpp"
 
+#include "koopctl/core/config.hpp"
 #include "koopctl/core/csv.hpp"
 #include "koopctl/io/data_table.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/joint_names.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 
 namespace koopctl::io {
@@ -46,50 +51,140 @@ std::string TrajectoryRecorder::ToCsv() const {
 
 namespace {
 
+// How finely a file's stamps are printed, inferred from the digits of their shortest decimals (a
+// stamp parsed from "100.02" reads back as "100.02"; trailing zeros a %g format drops are no
+// digits): the most significant digits and the most decimals any stamp of the file shows. A stamp
+// printed with `significant` digits (%.5g) is rounded to a unit that grows with its magnitude;
+// one printed with `decimals` decimals (%.3f), to a fixed unit. A stamp's resolution is the
+// coarser of the two units (each is at most the true one), so that rounding by either format is
+// recognized and a shortest round-trip log (17 digits) has a resolution near its rounding error.
+struct StampDigits {
+  int significant = 0, decimals = 0;
+
+  void Add(double t) {
+    if (t == 0) return;
+    char buffer[40];
+    const auto end = std::to_chars(buffer, buffer + sizeof buffer, t, std::chars_format::scientific).ptr;
+    const std::string_view text(buffer, static_cast<size_t>(end - buffer));
+    const size_t e = text.find('e');
+    int digits = 0;
+    for (size_t i = 0; i < e; ++i) digits += text[i] >= '0' && text[i] <= '9';
+    int exponent = 0;
+    std::from_chars(text.data() + e + (text[e + 1] == '+' ? 2 : 1), end, exponent);
+    significant = std::max(significant, digits);
+    decimals = std::max(decimals, digits - 1 - exponent);
+  }
+
+  /// The unit of the last printed digit at t [s].
+  double Resolution(double t) const {
+    const double fixed = std::pow(10.0, -decimals);
+    if (t == 0 || significant == 0) return fixed;
+    return std::max(fixed, std::pow(10.0, std::floor(std::log10(std::abs(t))) - significant + 1));
+  }
+};
+
+// A column's digits, the blocks in parallel (a maximum: the same for any split).
+StampDigits DigitsOf(const ColumnView& t) {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<long>(0, t.size, 4096), StampDigits{},
+      [&](const tbb::blocked_range<long>& range, StampDigits d) {
+        for (long r = range.begin(); r < range.end(); ++r) d.Add(t[r]);
+        return d;
+      },
+      [](StampDigits a, const StampDigits& b) {
+        a.significant = std::max(a.significant, b.significant), a.decimals = std::max(a.decimals, b.decimals);
+        return a;
+      });
+}
+
 // One episode as read: times, file lines (for messages), states and inputs.
 struct RawEpisode {
   std::string source;
+  StampDigits digits;  // of the episode's file
   std::vector<double> t;
   std::vector<long> lines;
   MatrixX x, u;
 };
 
-std::vector<RawEpisode> ReadEpisodes(const CsvTable& table, const std::vector<std::string>& state_names,
+std::vector<RawEpisode> ReadEpisodes(const TableView& table, const std::vector<std::string>& state_names,
                                      const std::vector<std::string>& input_names) {
-  const auto& t = table.columns[table.Column("t")];
-  std::vector<const std::vector<double>*> state_cols, input_cols;
+  const ColumnView& t = table.columns[table.Column("t")];
+  std::vector<const ColumnView*> state_cols, input_cols;
   for (const auto& name : state_names) state_cols.push_back(&table.columns[table.Column(name)]);
   for (const auto& name : input_names) input_cols.push_back(&table.columns[table.Column(name)]);
-  const std::vector<double>* episode = table.HasColumn("episode") ? &table.columns[table.Column("episode")] : nullptr;
+  const ColumnView* episode = table.HasColumn("episode") ? &table.columns[table.Column("episode")] : nullptr;
   // Episodes are the runs of equal `episode` values (the whole file without that column).
   std::vector<long> starts{0};
   for (long r = 0; episode && r < table.rows(); ++r) {
     const double id = (*episode)[r];
-    KOOPCTL_THROW_UNLESS(std::floor(id) == id, table.source << ": line " << table.lines[r]
+    KOOPCTL_THROW_UNLESS(std::floor(id) == id, table.source << ": line " << table.Line(r)
                                                             << ", column episode: expected an integer, got "
                                                             << FormatDouble(id));
     if (r > 0 && id != (*episode)[r - 1]) starts.push_back(r);
   }
   starts.push_back(table.rows());
+  const StampDigits digits = DigitsOf(t);
   std::vector<RawEpisode> out;
   for (size_t e = 0; e + 1 < starts.size(); ++e) {
     const long begin = starts[e], end = starts[e + 1];
+    // Stamps printed more coarsely than the step repeat (128 Hz at 100 s with %.5g: 0.01 s); an
+    // equal stamp is rounding then, and the grid check below still holds each to its place.
+    const double mean_step = end - begin > 1 ? (t[end - 1] - t[begin]) / static_cast<double>(end - begin - 1) : 0;
+    auto repeats = [&](long r) { return mean_step > 0 && t[r] == t[r - 1] && digits.Resolution(t[r]) >= mean_step; };
     RawEpisode ep;
     ep.source = table.source;
+    ep.digits = digits;
     ep.x.resize(end - begin, static_cast<long>(state_cols.size()));
     ep.u.resize(end - begin, static_cast<long>(input_cols.size()));
+    ep.t.reserve(static_cast<size_t>(end - begin));
+    ep.lines.reserve(static_cast<size_t>(end - begin));
     for (long r = begin; r < end; ++r) {
-      KOOPCTL_THROW_UNLESS(r == begin || t[r] > t[r - 1], table.source << ": line " << table.lines[r] << ", column t: time "
+      KOOPCTL_THROW_UNLESS(r == begin || t[r] > t[r - 1] || repeats(r), table.source << ": line " << table.Line(r) << ", column t: time "
                                                                        << FormatDouble(t[r]) << " does not increase (previous "
                                                                        << FormatDouble(t[r - 1]) << ")");
       ep.t.push_back(t[r]);
-      ep.lines.push_back(table.lines[r]);
-      for (size_t c = 0; c < state_cols.size(); ++c) ep.x(r - begin, c) = (*state_cols[c])[r];
-      for (size_t c = 0; c < input_cols.size(); ++c) ep.u(r - begin, c) = (*input_cols[c])[r];
+      ep.lines.push_back(table.Line(r));
+    }
+    // Column by column: the matrices are column-major.
+    for (size_t c = 0; c < state_cols.size(); ++c) {
+      for (long r = begin; r < end; ++r) ep.x(r - begin, static_cast<long>(c)) = (*state_cols[c])[r];
+    }
+    for (size_t c = 0; c < input_cols.size(); ++c) {
+      for (long r = begin; r < end; ++r) ep.u(r - begin, static_cast<long>(c)) = (*input_cols[c])[r];
     }
     out.push_back(std::move(ep));
   }
   return out;
+}
+
+// The uniform grid that fits the stamps best (least squares): one step dt for all episodes, and
+// each episode's start t0[i]; stamp k of episode i belongs at t0[i] + k dt.
+struct Grid {
+  double dt = 0;
+  std::vector<double> t0;
+};
+
+Grid FitGrid(const std::vector<RawEpisode>& episodes) {
+  // dt = Σ (k - k̄)(t_k - t̄) / Σ (k - k̄)², over every episode about its own means.
+  double sxy = 0, sxx = 0;
+  std::vector<double> mean_t(episodes.size());
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    const auto& t = episodes[i].t;
+    const double n = static_cast<double>(t.size()), mean_k = (n - 1) / 2;
+    double sum = 0;
+    for (const double v : t) sum += v;
+    mean_t[i] = sum / n;
+    for (size_t k = 0; k < t.size(); ++k) {
+      const double dk = static_cast<double>(k) - mean_k;
+      sxy += dk * (t[k] - mean_t[i]), sxx += dk * dk;
+    }
+  }
+  Grid grid;
+  grid.dt = sxy / sxx;
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    grid.t0.push_back(mean_t[i] - grid.dt * (static_cast<double>(episodes[i].t.size()) - 1) / 2);
+  }
+  return grid;
 }
 
 // The episode on the grid t_0 + k dt up to its last time. States: linear between the samples
@@ -139,10 +234,41 @@ koopman::Trajectories ReadTrajectories(const std::vector<std::filesystem::path>&
   return TrajectoriesFromTables(tables, state_names, input_names, time);
 }
 
+TableView TableView::Of(const CsvTable& table) {
+  TableView view;
+  view.source = table.source;
+  view.header = table.header;
+  for (const auto& column : table.columns) view.columns.push_back({column.data(), static_cast<long>(column.size())});
+  view.lines = &table.lines;
+  return view;
+}
+
+int TableView::Column(const std::string& name) const {
+  for (size_t c = 0; c < header.size(); ++c) {
+    if (header[c] == name) return static_cast<int>(c);
+  }
+  const std::string near = NearestWord(name, header);
+  KOOPCTL_THROW(source << ": missing column \"" << Echo(name) << "\""
+                       << (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
+}
+
+bool TableView::HasColumn(const std::string& name) const {
+  return std::find(header.begin(), header.end(), name) != header.end();
+}
+
 koopman::Trajectories TrajectoriesFromTables(const std::vector<CsvTable>& tables,
                                              const std::vector<std::string>& state_names,
                                              const std::vector<std::string>& input_names,
                                              const koopman::TimeOptions& time) {
+  std::vector<TableView> views;
+  for (const auto& table : tables) views.push_back(TableView::Of(table));
+  return TrajectoriesFromViews(views, state_names, input_names, time);
+}
+
+koopman::Trajectories TrajectoriesFromViews(const std::vector<TableView>& tables,
+                                            const std::vector<std::string>& state_names,
+                                            const std::vector<std::string>& input_names,
+                                            const koopman::TimeOptions& time) {
   KOOPCTL_THROW_UNLESS(!tables.empty(), "identify: expected at least one data table");
   koopman::Trajectories out;
   out.state_names = state_names;
@@ -159,17 +285,32 @@ koopman::Trajectories TrajectoriesFromTables(const std::vector<CsvTable>& tables
   for (const auto& e : episodes) span += e.t.back() - e.t.front(), steps += static_cast<long>(e.t.size()) - 1;
   KOOPCTL_THROW_UNLESS(steps > 0, out.source << ": no episode has two samples; cannot tell the sample time");
   out.dt = span / static_cast<double>(steps);
-  double worst = 0;
-  for (const auto& e : episodes) {
-    for (size_t r = 1; r < e.t.size(); ++r) {
-      const double step = e.t[r] - e.t[r - 1], deviation = std::abs(step - out.dt) / out.dt;
-      worst = std::max(worst, deviation);
-      KOOPCTL_THROW_UNLESS(deviation <= time.tolerance || time.resample != koopman::Resample::kNone,
-                           e.source << ": line " << e.lines[r] << ", column t: step " << FormatDouble(step)
-                                    << " s differs from the mean step " << FormatDouble(out.dt) << " s by "
-                                    << deviation << " (relative), above time.tolerance " << time.tolerance
-                                    << "; set time.resample \"linear\" to put the log on a uniform grid");
+  const Grid grid = FitGrid(episodes);
+  // Each stamp against its place on the grid: within half its printed resolution (rounding) plus
+  // time.tolerance · dt. The worst stamp is the one named.
+  double worst = 0, worst_excess = 0, worst_deviation = 0, coarsest = 0;
+  const RawEpisode* worst_episode = nullptr;
+  size_t worst_row = 0;
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    const RawEpisode& e = episodes[i];
+    for (size_t k = 0; k < e.t.size(); ++k) {
+      const double deviation = std::abs(e.t[k] - (grid.t0[i] + static_cast<double>(k) * grid.dt));
+      worst = std::max(worst, deviation / grid.dt);
+      if (deviation <= time.tolerance * grid.dt) continue;  // within the tolerance at any resolution
+      const double excess = deviation - (e.digits.Resolution(e.t[k]) / 2 + time.tolerance * grid.dt);
+      if (excess > worst_excess) worst_excess = excess, worst_deviation = deviation, worst_episode = &e, worst_row = k;
     }
+    // The resolution grows with |t|: the coarsest is at an end.
+    coarsest = std::max({coarsest, e.digits.Resolution(e.t.front()), e.digits.Resolution(e.t.back())});
+  }
+  if (worst_episode && time.resample == koopman::Resample::kNone) {
+    const RawEpisode& e = *worst_episode;
+    const double stamp = e.t[worst_row], resolution = e.digits.Resolution(stamp);
+    KOOPCTL_THROW(e.source << ": line " << e.lines[worst_row] << ", column t: time " << FormatDouble(stamp)
+                           << " s is off the uniform grid t0 + k dt (dt " << FormatDouble(grid.dt) << " s) by "
+                           << worst_deviation << " s, above half its printed resolution " << resolution
+                           << " s plus time.tolerance " << time.tolerance
+                           << " dt; set time.resample \"linear\" to put the log on a uniform grid");
   }
   long samples_read = 0;
   for (auto& e : episodes) {
@@ -193,6 +334,11 @@ koopman::Trajectories TrajectoriesFromTables(const std::vector<CsvTable>& tables
     record.samples_resampled = out.samples();
   }
   out.time = record.ToJson();
+  // How the stamps' rounding was judged (fit.time is an open record).
+  int significant = 0, decimals = 0;
+  for (const auto& e : episodes) significant = std::max(significant, e.digits.significant), decimals = std::max(decimals, e.digits.decimals);
+  out.time["resolution"] = {{"significant_digits", significant}, {"decimals", decimals}, {"coarsest", coarsest},
+                            {"inferred_from", "the digits of each stamp's shortest decimal, per file"}};
   out.Validate();
   return out;
 }

@@ -126,7 +126,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"text", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,x,0,0,0\n", "line 3, column dq1: expected a finite number, got \"x\""},
         BadCase{"ragged", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0\n", "line 3: expected 7 cells"},
         BadCase{"backwards", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.05,0,0,0,0,0,0\n", "line 4, column t: time 0.05 does not increase"},
-        BadCase{"nonuniform", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.3,0,0,0,0,0,0\n", "line 3, column t: step 0.1 s differs from the mean step 0.15 s"},
+        // Printed to 0.01 s (0.35): 0.1 is 0.05 s off the grid 0.15 k - 0.025 that fits best.
+        BadCase{"nonuniform", kHeader + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.35,0,0,0,0,0,0\n", "line 3, column t: time 0.1 s is off the uniform grid t0 + k dt"},
         BadCase{"missing_column", "t,q1,q2,dq1,tau1,tau2\n0,0,0,0,0,0\n", "missing column \"dq2\""},
         BadCase{"duplicate_column", "t,q1,q1,q2,dq1,dq2,tau1,tau2\n", "duplicate column \"q1\""},
         BadCase{"too_few", kHeader + "0,0,0,0,0,0,0\n0.1,1,0,0,0,0,0\n0.2,0,1,0,0,0,0\n", "snapshot"}),

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 namespace koopctl {
 
@@ -17,6 +18,25 @@ void RequireRegularFile(const std::filesystem::path& path);
 /// The whole content of a regular file. Throws InputError naming the file when it is missing, not
 /// a regular file, or larger than the memory budget (core/resources.hpp).
 std::string ReadInputFile(const std::filesystem::path& path);
+
+/// The content of a regular file mapped read-only (MAP_POPULATE: the pages are read in at once,
+/// not faulted in one by one), checked as ReadInputFile checks it; read into memory where the file
+/// cannot be mapped. The text lives as long as the object. Inputs are written whole and renamed
+/// into place (io/output.hpp), so a mapped file does not shrink under its reader.
+class InputFileMap {
+ public:
+  explicit InputFileMap(const std::filesystem::path& path);
+  ~InputFileMap();
+  InputFileMap(const InputFileMap&) = delete;
+  InputFileMap& operator=(const InputFileMap&) = delete;
+  std::string_view text() const { return text_; }
+
+ private:
+  void* map_ = nullptr;
+  size_t map_size_ = 0;
+  std::string read_;  // where mapping failed
+  std::string_view text_;
+};
 
 /// Size in bytes of a regular file (checked as RequireRegularFile does).
 std::uintmax_t InputFileSize(const std::filesystem::path& path);

@@ -19,11 +19,12 @@
 //     [Θ/√N; √λ I] (minimum-norm least squares, numpy.linalg.lstsq's answer, with LAPACK's rank
 //     threshold |r_ii| <= ε max(rows, cols) |r_11|); auto: ldlt when the condition number of
 //     ΘᵀΘ/N + λI is at most 1e6 (LDLT's error is about ε times that: 1e-10), else cod.
-//   time.tolerance (default 2e-3): a step may differ from the mean step by this fraction of it, so
-//     that a log printed with few digits is not taken for a jittered one (a 128 Hz log up to 1 s
-//     printed with 5 significant digits has steps off by up to 1.3e-3). resample "linear" puts
-//     jittered logs on a uniform grid of the mean step (states interpolated linearly, inputs held
-//     and averaged over each grid step); without it a step outside the tolerance is refused.
+//   time.tolerance (default 2e-3): each stamp may lie off the uniform grid that fits the stamps
+//     best (t0 + k dt, least squares) by half its printed resolution (inferred from the digits
+//     its file prints, io/trajectory.hpp: %.5g rounds to 0.01 s from 100 s on) plus this
+//     fraction of dt. resample "linear" puts jittered logs on a uniform grid of the mean step
+//     (states interpolated linearly, inputs held and averaged over each grid step); without it a
+//     stamp outside that allowance is refused.
 //   rank (dmd only): an integer r, an energy fraction in (0, 1), or "optimal" (Gavish–Donoho hard
 //     threshold for unknown noise, ω(β) · median singular value).
 //   objective "multi_step" (fit_multi_step.hpp) minimizes, over windows k (every `stride`-th
@@ -171,11 +172,12 @@ struct ClosedFormOptions {
 
 /// How timestamps are checked and, by choice, resampled (the config's `time` block).
 struct TimeOptions {
-  double tolerance = 2e-3;  ///< relative deviation of a step from the mean step
+  double tolerance = 2e-3;  ///< deviation of a stamp from the fitted grid beyond its rounding, in dt
   Resample resample = Resample::kNone;
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(schema::Nvp("tolerance", &tolerance, "allowed deviation of a step from the mean step, relative")
+    a->Visit(schema::Nvp("tolerance", &tolerance, "allowed deviation of a stamp from the fitted uniform grid beyond "
+                                                  "its printed resolution, as a fraction of dt")
                  .In(Range{0, 0.5, false, true}));
     a->Visit(schema::Nvp("resample", &resample, "linear: put jittered logs on a uniform grid of the mean step"));
   }
@@ -196,8 +198,8 @@ struct TimeRecord {
     using schema::Nvp;
     options.Serialize(a);
     a->Visit(Nvp("mean_step", &mean_step, "measured: the mean step of the data, its dt [s]").In(Range::Positive()));
-    a->Visit(Nvp("max_relative_deviation", &max_relative_deviation, "measured: the largest step's deviation from "
-                                                                    "the mean step, relative")
+    a->Visit(Nvp("max_relative_deviation", &max_relative_deviation, "measured: the largest deviation of a stamp "
+                                                                    "from the fitted uniform grid, in dt")
                  .In(Range::NonNegative()));
     a->Visit(Nvp("samples_read", &samples_read, "measured (resample): samples in the files").In(Range::NonNegative()));
     a->Visit(Nvp("samples_resampled", &samples_resampled, "measured (resample): samples on the uniform grid")
