@@ -7,10 +7,13 @@
 #include "koopctl/core/joint_names.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
+#include <exception>
 #include <cmath>
 
 namespace koopctl::io {
@@ -229,8 +232,31 @@ koopman::Trajectories ReadTrajectories(const std::vector<std::filesystem::path>&
                                        const std::vector<std::string>& state_names,
                                        const std::vector<std::string>& input_names, const koopman::TimeOptions& time) {
   KOOPCTL_THROW_UNLESS(!files.empty(), "identify: expected at least one data file");
-  std::vector<CsvTable> tables;
-  for (const auto& file : files) tables.push_back(ReadDataTable(file));
+  // CSV files are read in parallel (each also in parallel chunks); MATLAB files one at a time
+  // (HDF5 is not thread-safe). The first error in the order of the files is the one thrown.
+  std::vector<CsvTable> tables(files.size());
+  std::vector<std::exception_ptr> errors(files.size());
+  auto read = [&](size_t i) {
+    try {
+      tables[i] = ReadDataTable(files[i]);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  auto is_mat = [&](size_t i) {
+    std::string ext = files[i].extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    return ext == ".mat";
+  };
+  tbb::parallel_for(size_t{0}, files.size(), [&](size_t i) {
+    if (!is_mat(i)) read(i);
+  });
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (is_mat(i)) read(i);
+  }
+  for (const auto& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
   return TrajectoriesFromTables(tables, state_names, input_names, time);
 }
 

@@ -59,7 +59,7 @@ def test_estimator_fit_is_identify_on_its_episodes(frame, scatter):
 
 
 def test_strided_views_are_read_as_their_values(frame):
-    data = frame[["t"] + STATES + INPUTS + ["episode"]].to_numpy()  # C order: each column strided
+    data = np.ascontiguousarray(frame[["t"] + STATES + INPUTS + ["episode"]].to_numpy())  # each column strided
     views = {name: data[:, c] for c, name in enumerate(["t"] + STATES + INPUTS + ["episode"])}
     assert not views["q1"].flags["C_CONTIGUOUS"]
     copies = {name: np.ascontiguousarray(v) for name, v in views.items()}
