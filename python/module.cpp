@@ -181,17 +181,25 @@ py::dict Simulate(py::handle problem, std::vector<std::string> controllers, std:
   } else {
     args.problem = py::module_::import("os").attr("fspath")(problem).cast<std::string>();
   }
-  app::SimulateOutput output = [&] {
-    py::gil_scoped_release release;  // no Python object is touched while it runs
-    return app::RunSimulation(args);
-  }();
+  // The run and the parsing of each run's trajectory from the very CSV text `simulate` would
+  // write, with the GIL released (no Python object is touched): threads simulate in parallel.
+  app::SimulateOutput output;
+  std::vector<std::pair<std::string, CsvTable>> tables;
+  {
+    py::gil_scoped_release release;
+    output = app::RunSimulation(args);
+    for (const auto& run : output.report["runs"]) {
+      const std::string file = run["trajectory"].get<std::string>();
+      for (const auto& [path, content] : output.files.files()) {
+        if (path.filename() == file) tables.emplace_back(file, ParseCsv(content, file));
+      }
+    }
+  }
   py::dict report = ToPython(output.report).cast<py::dict>();
-  // Each run's trajectory as columns, parsed from the very CSV text `simulate` would write.
   for (auto run : report["runs"]) {
     const std::string file = run["trajectory"].cast<std::string>();
-    for (const auto& [path, content] : output.files.files()) {
-      if (path.filename() != file) continue;
-      const CsvTable table = ParseCsv(content, file);
+    for (const auto& [name, table] : tables) {
+      if (name != file) continue;
       py::dict data;
       for (size_t c = 0; c < table.header.size(); ++c) data[py::str(table.header[c])] = py::array_t<double>(
           static_cast<py::ssize_t>(table.columns[c].size()), table.columns[c].data());

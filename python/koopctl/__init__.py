@@ -139,36 +139,35 @@ class KoopmanEstimator:
         return config
 
     def _tables(self, X, U, episodes, config):
-        # One table per episode, in order of first appearance, each the episode's rows in order.
-        # The columns are views of X and U (koopctl reads strided arrays in place): an episode
-        # that is one run of rows is a slice; rows scattered over runs are gathered once.
+        # The columns are views of X and U (koopctl reads strided arrays in place). Episodes that
+        # are each one run of rows go as one table with an episode column, as koopctl.identify
+        # takes them (the reader splits the runs); an id whose rows are scattered over several
+        # runs is one episode of those rows in order, gathered once, one table per id in order
+        # of first appearance.
         import numpy as np
         X = np.asarray(X, dtype=float)
         U = np.zeros((X.shape[0], 0)) if U is None else np.asarray(U, dtype=float).reshape(X.shape[0], -1)
-        if episodes is None:
-            spans = [slice(0, X.shape[0])]
-        else:
-            ids = np.asarray(episodes).reshape(-1)
-            starts = np.flatnonzero(ids[1:] != ids[:-1]) + 1 if ids.size else np.zeros(0, dtype=int)
-            values, first = np.unique(ids, return_index=True)
-            if len(values) == len(starts) + 1:  # every episode one run of rows
-                bounds = np.concatenate(([0], starts, [ids.size]))
-                spans = [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:])]
-            else:
-                order = np.argsort(ids, kind="stable")  # rows of each id, in order
-                counts = np.bincount(np.searchsorted(values, ids), minlength=len(values))
-                ends = np.cumsum(counts)
-                spans = [order[ends[i] - counts[i]:ends[i]] for i in np.argsort(first)]
-        tables = []
-        for rows in spans:
-            xs, us = X[rows], U[rows]
-            table = {"t": np.arange(xs.shape[0]) * float(self.dt)}
+
+        def table(xs, us, ids=None):
+            t = {"t": np.arange(xs.shape[0]) * float(self.dt)}
             for i, name in enumerate(config["state"]):
-                table[name] = xs[:, i]
+                t[name] = xs[:, i]
             for j, name in enumerate(config.get("input", [])):
-                table[name] = us[:, j]
-            tables.append(table)
-        return tables
+                t[name] = us[:, j]
+            if ids is not None:
+                t["episode"] = ids
+            return t
+
+        if episodes is None:
+            return [table(X, U)]
+        ids = np.asarray(episodes).reshape(-1)
+        values, first, counts = np.unique(ids, return_index=True, return_counts=True)
+        runs = 1 + int(np.count_nonzero(ids[1:] != ids[:-1])) if ids.size else 0
+        if runs == len(values) and np.issubdtype(ids.dtype, np.integer):
+            return [table(X, U, ids)]
+        order = np.argsort(ids, kind="stable")  # the rows of each id, in order
+        ends = np.cumsum(counts)
+        return [table(X[rows], U[rows]) for rows in (order[ends[i] - counts[i]:ends[i]] for i in np.argsort(first))]
 
     def fit(self, X, U=None, episodes=None):
         import numpy as np

@@ -6,6 +6,7 @@
 //   build/parse_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <charconv>
 #include <cmath>
@@ -125,6 +126,13 @@ const std::filesystem::path& File() {
   return path;
 }
 
+// CPU time of the whole process (every thread) per iteration, beside the main thread's.
+double ProcessCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 void Report(benchmark::State& state, const CsvTable& table) {
   const double bytes = static_cast<double>(std::filesystem::file_size(File()));
   state.counters["rows"] = static_cast<double>(table.rows());
@@ -134,14 +142,20 @@ void Report(benchmark::State& state, const CsvTable& table) {
 // Both readers read the file (from the page cache) and build the same table.
 void BM_ReadCsvLegacy(benchmark::State& state) {
   CsvTable table;
+  File();
+  const double cpu0 = ProcessCpuSeconds();
   for (auto _ : state) benchmark::DoNotOptimize(table = LegacyReadCsv(File()));
+  state.counters["process_cpu_ms"] = 1e3 * (ProcessCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
   Report(state, table);
 }
 BENCHMARK(BM_ReadCsvLegacy)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ReadCsv(benchmark::State& state) {
   CsvTable table;
+  File();
+  const double cpu0 = ProcessCpuSeconds();
   for (auto _ : state) benchmark::DoNotOptimize(table = koopctl::ReadCsv(File()));
+  state.counters["process_cpu_ms"] = 1e3 * (ProcessCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
   // The same table, value for value: a benchmark of a reader that reads wrong is no benchmark.
   const CsvTable legacy = LegacyReadCsv(File());
   if (table.columns != legacy.columns || table.lines != legacy.lines || table.header != legacy.header) {
@@ -153,10 +167,13 @@ BENCHMARK(BM_ReadCsv)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // identify's whole read phase: the file, the episodes, the timestamp check (ReadTrajectories).
 void BM_ReadTrajectories(benchmark::State& state) {
+  File();
+  const double cpu0 = ProcessCpuSeconds();
   for (auto _ : state) {
     auto data = koopctl::io::ReadTrajectories({File()}, {"q1", "q2", "dq1", "dq2"}, {"tau1", "tau2"});
     benchmark::DoNotOptimize(data);
   }
+  state.counters["process_cpu_ms"] = 1e3 * (ProcessCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
   state.counters["MB/s"] = benchmark::Counter(static_cast<double>(std::filesystem::file_size(File())) / 1e6,
                                               benchmark::Counter::kIsIterationInvariantRate);
 }
