@@ -229,7 +229,7 @@ TEST(IdentifyWorkflow, JitteredLogIsRefusedWithoutResampleAndIdentifiedWithIt) {
            format);
   const std::string uniform = (dir / "u.csv").string(), jittered = (dir / "jit.csv").string();
   ExpectBadInput(RunCli("identify " + jittered + " --config " + kConfig + " --out " + (dir / "refused.json").string()),
-                 "column t: step ", dir / "refused.json");
+                 "is off the uniform grid t0 + k dt", dir / "refused.json");
   const auto refused = RunCli("identify " + jittered + " --config " + kConfig + " --out " + (dir / "refused.json").string());
   EXPECT_NE(refused.err.find("jit.csv: line "), std::string::npos) << refused.err;
   EXPECT_NE(refused.err.find("resample"), std::string::npos) << refused.err;
