@@ -48,6 +48,9 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom>=3.0)
 # zlib: compressed .mat variables are inflated (within the memory budget) to be checked before
 # matio reads them.
 find_package(ZLIB REQUIRED)
+# ALGLIB (libalglib-dev): the QP solver of koopman_mpc (minqp). Its CMake config sets variables,
+# no imported target, so the library is linked by path.
+find_package(ALGLIB REQUIRED)
 
 # Warnings live on an interface target so that every koopctl target gets the same set.
 add_library(koopctl_warnings INTERFACE)
@@ -66,8 +69,9 @@ target_include_directories(koopctl PUBLIC
 # The warnings target is a build-time policy, not part of the installed interface.
 target_link_libraries(koopctl
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE Ceres::ceres NLopt::nlopt TBB::tbb PkgConfig::MATIO PkgConfig::KDL PkgConfig::URDFDOM ZLIB::ZLIB
+  PRIVATE Ceres::ceres NLopt::nlopt TBB::tbb PkgConfig::MATIO PkgConfig::KDL PkgConfig::URDFDOM ZLIB::ZLIB ${ALGLIB_LIB}
           $<BUILD_INTERFACE:koopctl_warnings>)
+target_include_directories(koopctl SYSTEM PRIVATE ${ALGLIB_INCLUDE_DIRS})
 set(KOOPCTL_MODULES core model fractional koopman control sim report io tune app)
 foreach(module IN LISTS KOOPCTL_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/sources.cmake)

@@ -8,6 +8,7 @@ packages=(
   libtbb-dev
   libmatio-dev zlib1g-dev pkg-config
   liborocos-kdl-dev liburdfdom-dev
+  libalglib-dev
   pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-sklearn
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox

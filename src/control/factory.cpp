@@ -4,6 +4,7 @@
 
 #include "koopctl/control/controllers/fosmc.hpp"
 #include "koopctl/control/controllers/kfosmc.hpp"
+#include "koopctl/control/controllers/koopman_mpc.hpp"
 #include "koopctl/control/controllers/pid.hpp"
 #include "koopctl/control/controllers/zero_torque.hpp"
 #include "koopctl/core/error.hpp"
@@ -125,30 +126,45 @@ MatrixX ReadModelSpaceOperator(const Json& json, const std::string& source, int 
   return file.A.value;
 }
 
+/// An arm model from a `model` source (kfosmc mode "arm", koopman_mpc): the inline recipe run by
+/// the caller, identified once, or the model file.
+std::shared_ptr<const koopman::KoopmanModel> ArmModel(const ModelSource& source, ConfigNode& block,
+                                                      const ControllerContext& context) {
+  if (source.json.is_object()) {
+    KOOPCTL_THROW_UNLESS(context.build_model != nullptr,
+                         block.Where("model") << ": an inline model recipe runs only under `koopctl simulate`");
+    ConfigNode recipe(source.json, block.source(), schema::ChildPath(block, "model"));
+    return context.build_model(recipe, *context.plant);
+  }
+  // Not an object: a string (ModelSource::ReadFrom).
+  const std::filesystem::path path = context.base_dir / source.json.get<std::string>();
+  return std::make_shared<const koopman::KoopmanModel>(koopman::KoopmanModel::FromJson(ReadJsonFile(path), path.string()));
+}
+
 std::unique_ptr<Controller> Build(const KfosmcSpec& spec, ConfigNode& block, const ControllerContext& context) {
   const FosmcParams p = LawParams(spec.params, spec.fractional, context);
   p.Validate(block.Location());
-  const std::string where = block.Where("model");
-  if (spec.model.json.is_object()) {
-    KOOPCTL_THROW_UNLESS(spec.mode == KfosmcMode::kArm, where << ": an inline recipe builds an arm model; "
-                                                                 "mode \"model_space\" takes a model file");
-    KOOPCTL_THROW_UNLESS(context.build_model != nullptr,
-                         where << ": an inline model recipe runs only under `koopctl simulate`");
-    ConfigNode recipe(spec.model.json, block.source(), schema::ChildPath(block, "model"));
-    return std::make_unique<Kfosmc>(p, context.build_model(recipe, *context.plant), context.control_period,
-                                    spec.regularization, spec.torque_limit, block.Location());
-  }
-  // Not an object: a string (ModelSource::ReadFrom).
-  const std::filesystem::path path = context.base_dir / spec.model.json.get<std::string>();
-  const Json json = ReadJsonFile(path);
   if (spec.mode == KfosmcMode::kModelSpace) {
+    KOOPCTL_THROW_UNLESS(!spec.model.json.is_object(), block.Where("model")
+                                                           << ": an inline recipe builds an arm model; "
+                                                              "mode \"model_space\" takes a model file");
+    const std::filesystem::path path = context.base_dir / spec.model.json.get<std::string>();
     return std::make_unique<ModelSpaceKfosmc>(
-        p, ReadModelSpaceOperator(json, path.string(), context.plant->num_joints()), context.control_period);
+        p, ReadModelSpaceOperator(ReadJsonFile(path), path.string(), context.plant->num_joints()),
+        context.control_period);
   }
-  auto koopman_model =
-      std::make_shared<const koopman::KoopmanModel>(koopman::KoopmanModel::FromJson(json, path.string()));
-  return std::make_unique<Kfosmc>(p, std::move(koopman_model), context.control_period, spec.regularization,
-                                  spec.torque_limit, block.Location());
+  return std::make_unique<Kfosmc>(p, ArmModel(spec.model, block, context), context.control_period,
+                                  spec.regularization, spec.torque_limit, block.Location());
+}
+
+std::unique_ptr<Controller> Build(const KoopmanMpcSpec& spec, ConfigNode& block, const ControllerContext& context) {
+  KoopmanMpcParams p = spec.params;
+  // Without input_bounds, the plant's torque limit: the MPC then never asks for more than the arm takes.
+  if (!p.input_bounds && context.plant->torque_limit()) {
+    p.input_bounds = MpcBounds{-*context.plant->torque_limit(), *context.plant->torque_limit()};
+  }
+  return std::make_unique<KoopmanMpc>(p, ArmModel(spec.model, block, context), context.control_period,
+                                      context.t_final, block.Location());
 }
 
 std::unique_ptr<Controller> Build(const ZeroTorqueSpec&, ConfigNode&, const ControllerContext& context) {

@@ -45,6 +45,7 @@ std::string WriteDoubleIntegratorModel() {
 // The minimal block of each type.
 std::string MinimalSpec(const std::string& type) {
   if (type == "kfosmc") return R"({"type": "kfosmc", "model": ")" + WriteDoubleIntegratorModel() + R"("})";
+  if (type == "koopman_mpc") return R"({"type": "koopman_mpc", "model": ")" + WriteDoubleIntegratorModel() + R"("})";
   return R"({"type": ")" + type + R"("})";
 }
 
@@ -91,7 +92,8 @@ TEST(ControllerFactoryTest, ErrorsNameTheKey) {
   EXPECT_EQ(message(R"({"type": "fosmc", "mu": 1.5})"),
             "koopctl: p.json: controllers.c.mu: expected a finite number > 0 and < 1, got 1.5");
   EXPECT_EQ(message(R"({"type": "pdi"})"),
-            "koopctl: p.json: controllers.c.type: expected one of \"pid\", \"fosmc\", \"kfosmc\", \"none\", got "
+            "koopctl: p.json: controllers.c.type: expected one of \"pid\", \"fosmc\", \"kfosmc\", \"koopman_mpc\", \"none\", "
+            "got "
             "\"pdi\" (did you mean \"pid\"?)");
   EXPECT_NE(message(R"({"type": "fosmc", "fractional": {"method": "fastest"}})").find("fractional.method"),
             std::string::npos);

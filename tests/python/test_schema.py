@@ -41,7 +41,7 @@ def collect_blocks():
         if "collect" in problem:
             out.append((f"{path.name}: collect", problem["collect"]))
         for name, block in problem.get("controllers", {}).items():
-            if block.get("type") == "kfosmc" and isinstance(block.get("model"), dict):
+            if block.get("type") in ("kfosmc", "koopman_mpc") and isinstance(block.get("model"), dict):
                 out.append((f"{path.name}: controllers.{name}.model.collect", block["model"]["collect"]))
     return out
 
@@ -222,7 +222,7 @@ def recipe_identify_blocks():
     out = []
     for path in shipped("problem"):
         for name, block in json.loads(path.read_text()).get("controllers", {}).items():
-            if block.get("type") == "kfosmc" and isinstance(block.get("model"), dict):
+            if block.get("type") in ("kfosmc", "koopman_mpc") and isinstance(block.get("model"), dict):
                 out.append((f"{path.name}: controllers.{name}.model.identify", block["model"]["identify"]))
     return out
 

@@ -11,16 +11,29 @@
 #include <string>
 #include <vector>
 
+#include "koopctl/core/config.hpp"
 #include "koopctl/core/types.hpp"
 
 
 namespace koopctl::control {
+
+/// The reference at any time, for controllers that look ahead (koopman_mpc). sim::Reference
+/// implements it; the closed loop passes its reference as ControlInput::preview.
+class ReferencePreview {
+ public:
+  virtual ~ReferencePreview() = default;
+  /// q_d(t) and q̇_d(t), N each.
+  virtual void Preview(double t, JointVec* q, JointVec* dq) const = 0;
+};
 
 /// Everything a controller may read at a sample.
 struct ControlInput {
   double t = 0;       ///< sample time t_k [s]
   JointVec q, dq;     ///< measured joint angles [rad] and velocities [rad/s], N each
   JointVec q_ref, dq_ref, ddq_ref;  ///< reference and its first two derivatives
+  /// The reference over future times; null when the caller gives only the current sample (a
+  /// look-ahead controller then extrapolates q_ref, dq_ref, ddq_ref).
+  const ReferencePreview* preview = nullptr;
 };
 
 class Controller {
@@ -42,6 +55,9 @@ class Controller {
   /// What a report must say about runs of this controller (e.g. that it acts on a model, not the
   /// arm, or that its law is not a sliding mode); empty when nothing.
   virtual std::string Note() const { return {}; }
+  /// What the run report adds about the controller's run (after it), e.g. koopman_mpc's solver
+  /// statistics; null when nothing. Wall times go under a `timing` key only.
+  virtual Json RunReport() const { return nullptr; }
 
   /// The gains SetGain() changes on a built controller, by their problem-file keys (e.g. "kp").
   /// A tuner sets these between runs instead of rebuilding the controller from its file.

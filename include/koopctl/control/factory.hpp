@@ -8,6 +8,8 @@
 //            the plant's limit clips the command), and model: a model file
 //            (JSON, path relative to the problem) or an inline recipe {"collect": {...},
 //            "identify": {...}} that the caller runs first (ControllerContext::build_model)
+//   "koopman_mpc" horizon, period, q, q_velocity, r, r_delta, input_bounds (default: ± the plant's torque
+//            limit), output_bounds, solver, max_iterations (koopman_mpc.hpp), and model as kfosmc's
 //   "none"   zero torque
 // `model` is the controller's nominal plant (a plant block); it defaults to the simulated plant,
 // so that model mismatch is a one-key change. `form` is "rl", "caputo", or
@@ -22,6 +24,7 @@
 #include "koopctl/control/collect_spec.hpp"
 #include "koopctl/control/controller.hpp"
 #include "koopctl/control/controllers/fosmc.hpp"
+#include "koopctl/control/controllers/koopman_mpc.hpp"
 #include "koopctl/control/controllers/pid.hpp"
 #include "koopctl/core/config.hpp"
 #include "koopctl/core/schema.hpp"
@@ -146,6 +149,19 @@ struct ModelSpaceFile {
   }
 };
 
+struct KoopmanMpcSpec {
+  static constexpr const char* kType = "koopman_mpc";
+  KoopmanMpcParams params;
+  ModelSource model;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    params.Serialize(a);
+    a->Visit(schema::Nvp("model", &model, "a model file (relative to the problem) or a recipe {collect, identify}")
+                 .Required());
+  }
+  void Validate(const std::string& where) const { params.Validate(where); }
+};
+
 struct ZeroTorqueSpec {
   static constexpr const char* kType = "none";
   template <class Archive>
@@ -153,14 +169,14 @@ struct ZeroTorqueSpec {
 };
 
 /// Every controller type: the registry (the block's "type" picks one).
-using ControllerSpec = std::variant<PidSpec, FosmcSpec, KfosmcSpec, ZeroTorqueSpec>;
+using ControllerSpec = std::variant<PidSpec, FosmcSpec, KfosmcSpec, KoopmanMpcSpec, ZeroTorqueSpec>;
 
 struct ControllerContext {
   std::shared_ptr<const model::ManipulatorPlant> plant;  ///< the simulated plant
   double control_period = 1e-4;
   double t_final = 20;
   std::filesystem::path base_dir;  ///< relative file paths in the block are resolved here
-  /// Runs an inline model recipe (node = the kfosmc block's `model`); null: recipes are refused.
+  /// Runs an inline model recipe (node = the kfosmc or koopman_mpc block's `model`); null: recipes are refused.
   /// The model is identified on `plant` (the simulated, true plant).
   std::function<std::shared_ptr<const koopman::KoopmanModel>(ConfigNode& recipe,
                                                              const model::ManipulatorPlant& plant)>

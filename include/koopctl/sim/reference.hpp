@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "koopctl/control/controller.hpp"
 #include "koopctl/core/types.hpp"
 
 namespace koopctl::sim {
@@ -17,10 +18,15 @@ struct ReferenceSample {
   JointVec q, dq, ddq;
 };
 
-class Reference {
+/// A reference is also the controllers' look-ahead (control::ReferencePreview, for koopman_mpc).
+class Reference : public control::ReferencePreview {
  public:
-  virtual ~Reference() = default;
   virtual ReferenceSample Eval(double t) const = 0;
+  void Preview(double t, JointVec* q, JointVec* dq) const final {
+    ReferenceSample s = Eval(t);
+    *q = s.q;
+    *dq = s.dq;
+  }
 };
 
 class SineReference final : public Reference {
