@@ -3,8 +3,10 @@
 // once from data on the arm outside the timing. Each timed iteration is one closed loop of
 // `t_final` seconds through sim::Simulate; the counters are the controller's own per-update
 // record (KoopmanMpc::stats(), the numbers of the run report's `timing`):
-//   median_us, p99_us, max_us   solve time per update (linear term, warm start, minqp, results)
+//   median_us, p99_us, max_us   solve wall time per update (linear term, warm start, minqp, results)
 //   p99_over_period             the real-time target is <= 0.25
+//   cpu_median_us, cpu_p99_us, cpu_p99_over_period  the same on the thread's CPU clock (a shared,
+//                               loaded machine preempts the solve: the wall p99 then measures the queue)
 //   iterations                  mean solver iterations per update; fallbacks: updates that fell back
 // One benchmark per ALGLIB algorithm, box bounds only and with joint-angle bounds (general linear
 // constraints: QuickQP does not take them).
@@ -49,13 +51,14 @@ void RunMpc(benchmark::State& state, const std::string& solver, bool output_boun
   if (output_bounds) overrides.push_back(R"(controllers.koopman_mpc.output_bounds={"lower": -1.2, "upper": 1.7})");
   io::Problem p = LoadMpc(overrides);
   auto& mpc = dynamic_cast<control::KoopmanMpc&>(*p.controllers.at(0).controller);
-  std::vector<double> times;
+  std::vector<double> times, cpu;
   double iterations = 0, fallbacks = 0, updates = 0;
   for (auto _ : state) {
     const sim::SimResult r = sim::Simulate(*p.plant, mpc, *p.reference, *p.disturbance, p.initial_state, p.simulation, {});
     if (r.status != sim::SimStatus::kOk) state.SkipWithError("the closed loop diverged");
     const control::MpcStats& s = mpc.stats();
     times.insert(times.end(), s.solve_seconds.begin(), s.solve_seconds.end());
+    cpu.insert(cpu.end(), s.solve_cpu_seconds.begin(), s.solve_cpu_seconds.end());
     iterations += static_cast<double>(s.iterations_total);
     fallbacks += static_cast<double>(s.fallbacks);
     updates += static_cast<double>(s.updates);
@@ -65,6 +68,9 @@ void RunMpc(benchmark::State& state, const std::string& solver, bool output_boun
   state.counters["p99_us"] = 1e6 * Quantile(times, 0.99);
   state.counters["max_us"] = 1e6 * *std::max_element(times.begin(), times.end());
   state.counters["p99_over_period"] = Quantile(times, 0.99) / period;
+  state.counters["cpu_median_us"] = 1e6 * Quantile(cpu, 0.5);
+  state.counters["cpu_p99_us"] = 1e6 * Quantile(cpu, 0.99);
+  state.counters["cpu_p99_over_period"] = Quantile(cpu, 0.99) / period;
   state.counters["iterations"] = iterations / updates;
   state.counters["fallbacks"] = fallbacks;
   state.counters["updates"] = updates;

@@ -329,6 +329,14 @@ TEST(KoopmanMpcTest, PaperArmWithTheTorqueLimitNeverSaturates) {
   EXPECT_GT(m.max_abs_commanded_torque.maxCoeff(), 49.0) << "the transient should use the limit";
   EXPECT_EQ(mpc.stats().updates, 2001);
   EXPECT_EQ(mpc.stats().fallbacks, 0);
+  // The run report's record: one solve time per update, wall and CPU, under `timing` only.
+  const Json report = mpc.RunReport();
+  EXPECT_EQ(report["updates"], 2001);
+  EXPECT_EQ(report["solver"], "quickqp");
+  EXPECT_EQ(mpc.stats().solve_seconds.size(), 2001u);
+  EXPECT_EQ(mpc.stats().solve_cpu_seconds.size(), 2001u);
+  EXPECT_GT(report["timing"]["solve"]["p99_s"].get<double>(), 0.0);
+  EXPECT_GE(report["timing"]["solve"]["max_s"].get<double>(), report["timing"]["solve"]["p99_s"].get<double>());
   // From (pi/2, pi/4) onto sin t (q_d(0) = 0): after 2 s the error is below a tenth of the initial 1.57 rad.
   EXPECT_LT((r.q_final - Vec2::Constant(std::sin(r.t_end))).cwiseAbs().maxCoeff(), 0.157) << r.q_final.transpose();
 }

@@ -9,6 +9,8 @@
 #include <limits>
 #include <sstream>
 
+#include <time.h>  // clock_gettime(CLOCK_THREAD_CPUTIME_ID)
+
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/joint_names.hpp"
 
@@ -16,6 +18,12 @@ namespace koopctl::control {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // k when `ratio` is within 1e-9 (relative) of a whole number k >= 1, else 0.
 long WholeMultiple(double ratio) {
@@ -162,7 +170,7 @@ KoopmanMpc::KoopmanMpc(const KoopmanMpcParams& params, std::shared_ptr<const koo
               : params_.output_bounds           ? MpcSolver::kDenseIpm
                                                 : MpcSolver::kQuickQp;
   KOOPCTL_THROW_UNLESS(!(params_.output_bounds && qp.solver == MpcSolver::kQuickQp),
-                       where_ << ".solver: quickqp takes box constraints only; output_bounds need bleic or dense_aul");
+                       where_ << ".solver: quickqp takes box constraints only; output_bounds need bleic, dense_aul or dense_ipm");
   // The joint-angle rows of the prediction, for the output bounds.
   if (params_.output_bounds) {
     qp.nc = qp.N * qp.m;
@@ -195,6 +203,7 @@ KoopmanMpc::KoopmanMpc(const KoopmanMpcParams& params, std::shared_ptr<const koo
   qp.U = qp.warm = VectorX::Zero(qp.nv);
   Condense();
   stats_.solve_seconds.reserve(static_cast<size_t>(std::ceil(t_final / period_)) + 2);
+  stats_.solve_cpu_seconds.reserve(stats_.solve_seconds.capacity());
   Reset();
 }
 
@@ -214,6 +223,7 @@ KoopmanMpc::KoopmanMpc(const KoopmanMpc& other)
       stats_(other.stats_) {
   // A copied vector keeps only its size: the record needs the capacity reserved for a whole run.
   stats_.solve_seconds.reserve(other.stats_.solve_seconds.capacity());
+  stats_.solve_cpu_seconds.reserve(other.stats_.solve_cpu_seconds.capacity());
 }
 
 KoopmanMpc::~KoopmanMpc() = default;
@@ -297,11 +307,13 @@ void KoopmanMpc::Reset() {
   sample_ = 0;
   u_applied_ = JointVec::Zero(joints_);
   qp_->U.setZero();
-  const MpcStats fresh;
-  std::vector<double> keep = std::move(stats_.solve_seconds);
-  keep.clear();  // the capacity stays: no allocation per update
-  stats_ = fresh;
-  stats_.solve_seconds = std::move(keep);
+  // The records keep their capacity: no allocation per update.
+  std::vector<double> wall = std::move(stats_.solve_seconds), cpu = std::move(stats_.solve_cpu_seconds);
+  wall.clear();
+  cpu.clear();
+  stats_ = MpcStats{};
+  stats_.solve_seconds = std::move(wall);
+  stats_.solve_cpu_seconds = std::move(cpu);
 }
 
 JointVec KoopmanMpc::Compute(const ControlInput& in) {
@@ -342,6 +354,7 @@ void KoopmanMpc::Solve(const ControlInput& in) {
   qp.warm.tail(m) = qp.U.tail(m);
 
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = ThreadCpuSeconds();
   ToAlglib(qp.g, &qp.a_b);
   ToAlglib(qp.warm, &qp.a_x);
   alglib::minqpsetlinearterm(qp.state, qp.a_b);
@@ -355,6 +368,7 @@ void KoopmanMpc::Solve(const ControlInput& in) {
   }
   alglib::minqpoptimize(qp.state);
   alglib::minqpresultsbuf(qp.state, qp.a_x, qp.report);
+  const double cpu_seconds = ThreadCpuSeconds() - cpu_start;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const long its = static_cast<long>(qp.report.inneriterationscount + qp.report.outeriterationscount);
@@ -363,6 +377,7 @@ void KoopmanMpc::Solve(const ControlInput& in) {
   stats_.iterations_total += its;
   stats_.iterations_max = std::max(stats_.iterations_max, its);
   if (stats_.solve_seconds.size() < stats_.solve_seconds.capacity()) stats_.solve_seconds.push_back(seconds);
+  if (stats_.solve_cpu_seconds.size() < stats_.solve_cpu_seconds.capacity()) stats_.solve_cpu_seconds.push_back(cpu_seconds);
   bool ok = code > 0 && code != 5;  // 5: the iteration limit
   if (ok) {
     for (int i = 0; i < qp.nv; ++i) qp.U[i] = qp.a_x[i];
@@ -423,12 +438,15 @@ Json KoopmanMpc::RunReport() const {
   j["iterations"] = {{"total", stats_.iterations_total},
                      {"max", stats_.iterations_max},
                      {"mean", stats_.updates ? static_cast<double>(stats_.iterations_total) / static_cast<double>(stats_.updates) : 0.0}};
-  const std::vector<double>& s = stats_.solve_seconds;
-  const double p99 = Quantile(s, 0.99);
-  j["timing"] = {{"solve_median_s", Quantile(s, 0.5)},
-                 {"solve_p99_s", p99},
-                 {"solve_max_s", s.empty() ? 0.0 : *std::max_element(s.begin(), s.end())},
-                 {"p99_over_period", p99 / period_}};
+  const auto summary = [&](const std::vector<double>& s) {
+    const double p99 = Quantile(s, 0.99);
+    return Json{{"median_s", Quantile(s, 0.5)},
+                {"p99_s", p99},
+                {"max_s", s.empty() ? 0.0 : *std::max_element(s.begin(), s.end())},
+                {"p99_over_period", p99 / period_}};
+  };
+  // Wall times (steady clock), and the thread's CPU time, which a shared core does not inflate.
+  j["timing"] = {{"solve", summary(stats_.solve_seconds)}, {"solve_cpu", summary(stats_.solve_cpu_seconds)}};
   return j;
 }
 

@@ -20,8 +20,9 @@
 // from the previous solution shifted by one period (the IPM ignores the starting point). A solve that fails or reaches its iteration
 // limit falls back to that shifted solution (always within the input bounds), and is counted.
 //
-// Solve times (steady clock) are kept per update for RunReport(); they are wall times and appear
-// only under its `timing` key.
+// Solve times are kept per update for RunReport(), on the steady clock (wall time) and on the
+// thread's CPU clock (what the solve costs when the core is not shared); they appear only under its
+// `timing` key.
 
 #include <memory>
 #include <optional>
@@ -91,7 +92,8 @@ struct KoopmanMpcParams {
 
 /// The real-time record of a run (RunReport): kept per update.
 struct MpcStats {
-  std::vector<double> solve_seconds;  ///< wall time of each update's solve
+  std::vector<double> solve_seconds;  ///< wall time of each update's solve (steady clock)
+  std::vector<double> solve_cpu_seconds;  ///< the same on the thread's CPU clock: without preemption
   long updates = 0, fallbacks = 0, iteration_limit = 0, solver_failures = 0;
   long iterations_total = 0, iterations_max = 0;
 };
