@@ -69,6 +69,8 @@ RunOutcome RunController(const io::Problem& problem, io::NamedController& named)
   run["samples"] = result.samples;
   run["integrator_steps"] = result.integrator_steps;
   run["metrics"] = metrics.Result().ToJson();
+  // Solver statistics (koopman_mpc); wall times only under its `timing` key.
+  if (Json extra = controller.RunReport(); !extra.is_null()) run["controller"] = std::move(extra);
   run["trajectory"] = named.name + ".csv";
   return {run, recorder.ToCsv()};
 }

@@ -151,7 +151,7 @@ SimResult Loop(Kind& kind, int joints, control::Controller& controller, const Re
     // t_k = k T (not accumulated, so that the grid does not drift).
     const double t = k == n ? options.t_final : static_cast<double>(k) * T;
     const ReferenceSample ref = reference.Eval(t);
-    const control::ControlInput in{t, x.head(joints), x.tail(joints), ref.q, ref.dq, ref.ddq};
+    const control::ControlInput in{t, x.head(joints), x.tail(joints), ref.q, ref.dq, ref.ddq, &reference};
     const JointVec command = controller.Compute(in);
     controller.Signals(signals);
     result.t_end = t;
