@@ -32,16 +32,16 @@ struct FitOutput {
   nlohmann::json summary = nlohmann::json::object();
 };
 
-/// Θ^T Θ (lower triangle filled too) and Θ^T Y summed over episodes.
-void NormalEquations(const Snapshots& s, MatrixX* gram, MatrixX* cross);
-
-/// Per-regressor standard deviation over the pairs (rms for a constant column; 1 for a zero column).
-VectorX RegressorScales(const Snapshots& s, const MatrixX& gram);
+/// Per-regressor standard deviation over the pairs from the column sums and the Gram (rms for a
+/// constant column; 1 for a zero column).
+VectorX RegressorScales(const VectorX& sum, const MatrixX& gram, long pairs);
 
 /// `lambda_sum` is λ on the summed problem Σ_k |...|² + λ_sum |W|² (λ per sample times N).
 /// `scale` (empty: none) divides regressor j by scale[j] before the solve; W comes back unscaled.
-FitOutput FitClosedForm(const Snapshots& s, const MatrixX& gram, const MatrixX& cross, const IdentifyConfig& config,
-                        double lambda_sum, const VectorX& scale);
+/// The normal equations are all the ldlt, eig and auto solves read; qr and cod stack Θ from `s`
+/// (null otherwise).
+FitOutput FitClosedForm(const MatrixX& gram, const MatrixX& cross, long pairs, const IdentifyConfig& config,
+                        double lambda_sum, const VectorX& scale, const Snapshots* s);
 FitOutput FitCeres(const Snapshots& s, const IdentifyConfig& config, double lambda_sum);
 /// Huber / Cauchy by IRLS from `start` (the closed form): see fit_irls.cpp.
 FitOutput FitIrls(const Snapshots& s, const IdentifyConfig& config, double lambda_sum, FitOutput start);
@@ -68,8 +68,9 @@ struct ControlFitInput {
 /// short. Throws InputError for a horizon longer than an episode.
 void FitForControl(const ControlFitInput& in, FitOutput* fit);
 
-/// The condition number of ΘᵀΘ/N + λI above which `auto` leaves LDLT for the COD.
-constexpr double kAutoConditionLimit = 1e6;
+/// Why the fit `config` asks for must hold all of Θ in memory (empty: it streams), and the bytes
+/// it holds per lifted entry.
+std::string NeedsAllOfTheta(const IdentifyConfig& config, double* bytes_per_entry);
 
 /// Rank chosen from singular values s (descending) for an N x R matrix, per config.rank_*.
 int ChooseRank(const VectorX& singular_values, long rows, long cols, const IdentifyConfig& config);

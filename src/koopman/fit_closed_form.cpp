@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "fit.hpp"
 #include "koopctl/core/error.hpp"
@@ -14,10 +15,9 @@
 namespace koopctl::koopman::internal {
 namespace {
 
-// Stacks all pairs: Θ (pairs x R) and Y (pairs x p), for the QR and SVD routes.
+// Stacks all pairs: Θ (pairs x R) and Y (pairs x p) into the top rows of theta and y, which are
+// sized by the caller (the QR and SVD routes).
 void Stack(const Snapshots& s, MatrixX* theta, MatrixX* y) {
-  theta->resize(s.pairs, s.regressors());
-  y->resize(s.pairs, s.p);
   long row = 0;
   for (const auto& f : s.features) {
     const long t = f.cols() - 1;
@@ -29,19 +29,59 @@ void Stack(const Snapshots& s, MatrixX* theta, MatrixX* y) {
 }
 
 // The stacked least-squares system of the per-sample ridge problem, scaled: rows Θ D⁻¹/√N over
-// rows √λ I, targets Y/√N over zeros, so |Y - ΘW|²/N + λ|W̃|² is its plain residual.
+// rows √λ I, targets Y/√N over zeros, so |Y - ΘW|²/N + λ|W̃|² is its plain residual. Allocated
+// once at its final size (a resize would hold two copies of Θ).
 void StackScaled(const Snapshots& s, const VectorX& inv_scale, double lambda, MatrixX* theta, MatrixX* y) {
+  const long r = s.regressors(), extra = lambda > 0 ? r : 0;
+  theta->resize(s.pairs + extra, r);
+  y->resize(s.pairs + extra, s.p);
   Stack(s, theta, y);
   const double root_n = std::sqrt(static_cast<double>(std::max(1L, s.pairs)));
-  *theta = (*theta * inv_scale.asDiagonal()) / root_n;
-  *y /= root_n;
-  if (lambda > 0) {
-    const long r = s.regressors();
-    theta->conservativeResize(theta->rows() + r, Eigen::NoChange);
-    y->conservativeResize(y->rows() + r, Eigen::NoChange);
+  theta->topRows(s.pairs) = (theta->topRows(s.pairs) * inv_scale.asDiagonal()) / root_n;
+  y->topRows(s.pairs) /= root_n;
+  if (extra > 0) {
     theta->bottomRows(r) = std::sqrt(lambda) * MatrixX::Identity(r, r);
     y->bottomRows(r).setZero();
   }
+}
+
+// Normwise backward error of w for g w = h.
+double BackwardError(const MatrixX& g, const MatrixX& h, const MatrixX& w) {
+  return (h - g * w).norm() / std::max(1e-300, g.norm() * w.norm() + h.norm());
+}
+constexpr double kRefineAbove = 1e-14, kResidualLimit = 1e-10;
+
+// The regularized Gram g = V Λ Vᵀ solved on the eigenvalues above τ = r ε λ_max, the rounding
+// level of a computed Gram's eigenvalues: directions below it are not resolved by the data and
+// get no coefficient (the minimum-norm answer, as a rank-revealing COD of Θ gives). Then one step
+// of iterative refinement, and the relative residual |P(h - g w)| / (|g| |w| + |h|) on the kept
+// subspace P as the check.
+MatrixX EigSolve(const MatrixX& g, const MatrixX& h, FitOutput* out) {
+  const Eigen::SelfAdjointEigenSolver<MatrixX> eig(g);
+  KOOPCTL_DEMAND(eig.info() == Eigen::Success);
+  const VectorX& ev = eig.eigenvalues();
+  const MatrixX& V = eig.eigenvectors();
+  const double top = std::max(0.0, ev.maxCoeff());
+  const double tau = static_cast<double>(g.rows()) * std::numeric_limits<double>::epsilon() * top;
+  VectorX inv = VectorX::Zero(ev.size());
+  int rank = 0;
+  for (long i = 0; i < ev.size(); ++i)
+    if (ev[i] > tau) inv[i] = 1.0 / ev[i], ++rank;
+  const long drop = ev.size() - rank;  // eigenvalues ascend: the dropped ones come first
+  auto apply = [&](const MatrixX& b) -> MatrixX { return V * (inv.asDiagonal() * (V.transpose() * b)); };
+  MatrixX w = apply(h);
+  w += apply(h - g * w);
+  const MatrixX kept = V.rightCols(rank).transpose() * (h - g * w);
+  const double residual = kept.norm() / std::max(1e-300, top * w.norm() + h.norm());
+  out->rank = rank;
+  out->summary["eigenvalue_threshold"] = tau;
+  out->summary["eigenvalues_dropped"] = drop;
+  out->summary["relative_residual"] = residual;
+  std::ostringstream msg;
+  msg << "symmetric eigendecomposition of the regularized normal equations, rank " << rank << " of " << g.rows()
+      << " (eigenvalues <= " << tau << " dropped), one refinement step, relative residual " << residual;
+  out->message = msg.str();
+  return w;
 }
 
 // Sequential thresholded least squares (Brunton et al. 2016), row by row on the (scaled,
@@ -84,28 +124,11 @@ void Stls(const MatrixX& g, const MatrixX& h, const VectorX& inv_scale, const Id
 
 }  // namespace
 
-void NormalEquations(const Snapshots& s, MatrixX* gram, MatrixX* cross) {
-  const int r = s.regressors();
-  gram->setZero(r, r);
-  cross->setZero(r, s.p);
-  for (const auto& f : s.features) {
-    const long t = f.cols() - 1;
-    if (t <= 0) continue;
-    // rankUpdate computes one triangle: half the flops of Θ^T Θ.
-    gram->selfadjointView<Eigen::Lower>().rankUpdate(f.leftCols(t));
-    cross->noalias() += f.leftCols(t) * f.block(0, 1, s.p, t).transpose();
-  }
-  *gram = gram->selfadjointView<Eigen::Lower>();
-}
-
-VectorX RegressorScales(const Snapshots& s, const MatrixX& gram) {
-  const int r = s.regressors();
-  const double n = static_cast<double>(std::max(1L, s.pairs));
-  VectorX sum = VectorX::Zero(r);
-  for (const auto& f : s.features)
-    if (f.cols() > 1) sum += f.leftCols(f.cols() - 1).rowwise().sum();
+VectorX RegressorScales(const VectorX& sum, const MatrixX& gram, long pairs) {
+  const long r = gram.rows();
+  const double n = static_cast<double>(std::max(1L, pairs));
   VectorX scale(r);
-  for (int j = 0; j < r; ++j) {
+  for (long j = 0; j < r; ++j) {
     const double mean_square = gram(j, j) / n, mean = sum[j] / n;
     const double var = mean_square - mean * mean;
     // A (numerically) constant column has no spread: its rms stands in, and a zero column stays.
@@ -114,11 +137,38 @@ VectorX RegressorScales(const Snapshots& s, const MatrixX& gram) {
   return scale;
 }
 
-FitOutput FitClosedForm(const Snapshots& s, const MatrixX& gram, const MatrixX& cross, const IdentifyConfig& config,
-                        double lambda_sum, const VectorX& scale) {
+std::string NeedsAllOfTheta(const IdentifyConfig& config, double* bytes_per_entry) {
+  *bytes_per_entry = 0;
+  if (config.method == Method::kDmd) {
+    *bytes_per_entry = 8.0 * 4;  // features, stacked Θ, U, the SVD's copy
+    return "method dmd (its SVD)";
+  }
+  const bool robust = config.loss.type != LossType::kSquared;
+  if (robust && config.loss.method.value_or(RobustMethod::kIrls) == RobustMethod::kLevenbergMarquardt) {
+    *bytes_per_entry = 8.0 * 2.5;  // features, dense Jacobian, block overhead
+    return "loss " + ToString(config.loss.type) + " by Levenberg-Marquardt (a residual block per pair)";
+  }
+  const Factorization f = config.closed_form.factorization;
+  if (f == Factorization::kCod || f == Factorization::kQr) {
+    *bytes_per_entry = 8.0 * 3;  // features, stacked Θ, the decomposition's copy
+    return "factorization " + ToString(f);
+  }
+  if (robust) {
+    *bytes_per_entry = 8.0 * 1.5;  // features, a chunk's weights and weighted copy per thread
+    return "loss " + ToString(config.loss.type) + " by IRLS (reweights every pair each iteration)";
+  }
+  if (config.multi_step() || config.stability) {
+    *bytes_per_entry = 8.0 * 1.5;  // features, rollouts of the windows
+    return config.multi_step() ? "objective multi_step (rollouts over all windows)" : "stability (L-BFGS over all pairs)";
+  }
+  return "";
+}
+
+FitOutput FitClosedForm(const MatrixX& gram, const MatrixX& cross, long pairs, const IdentifyConfig& config,
+                        double lambda_sum, const VectorX& scale, const Snapshots* s) {
   FitOutput out;
-  const long r = s.regressors();
-  const double n = static_cast<double>(std::max(1L, s.pairs));
+  const long r = gram.rows();
+  const double n = static_cast<double>(std::max(1L, pairs));
   const double lambda = lambda_sum / n;  // per sample
   const VectorX inv_scale = scale.size() ? VectorX(scale.cwiseInverse()) : VectorX(VectorX::Ones(r));
   // Per-sample, scaled normal equations (ΘD⁻¹)ᵀ(ΘD⁻¹)/N + λI and (ΘD⁻¹)ᵀY/N.
@@ -128,20 +178,58 @@ FitOutput FitClosedForm(const Snapshots& s, const MatrixX& gram, const MatrixX& 
   const VectorX ev = Eigen::SelfAdjointEigenSolver<MatrixX>(g, Eigen::EigenvaluesOnly).eigenvalues();
   out.condition_regularized = ev[0] > 0 ? ev[ev.size() - 1] / ev[0] : INFINITY;
   Factorization f = config.closed_form.factorization;
-  if (f == Factorization::kAuto) f = out.condition_regularized <= kAutoConditionLimit ? Factorization::kLdlt : Factorization::kCod;
+  std::ostringstream why;
+  why.precision(3);
+  // Numerically singular: the smallest eigenvalue is within the rounding level of the largest.
+  const bool singular = !(ev[0] > static_cast<double>(r) * std::numeric_limits<double>::epsilon() * ev[ev.size() - 1]);
+  if (f == Factorization::kAuto) {
+    // By the accuracy a solve buys, on the p x p matrix (no Θ needed). LDLT is backward stable
+    // on ΘᵀΘ/N + λI and, with λ > 0, predicts as the COD of the stacked Θ does (held-out nrmse
+    // equal to 1e-8 on the paper's data at cond 1e16; the coefficients differ in directions Θ
+    // does not resolve); its residual is checked below. Unregularized and numerically singular,
+    // the Gram has no unique solution: the rank-revealing eigendecomposition gives the
+    // minimum-norm one.
+    f = singular && !(lambda > 0) ? Factorization::kEig : Factorization::kLdlt;
+    why << "auto: cond(ΘᵀΘ/N + λI) " << out.condition_regularized << ", λ " << lambda
+        << (f == Factorization::kEig ? ": numerically singular and unregularized, minimum-norm solve"
+                                     : ": LDLT with a residual check");
+  } else {
+    why << "asked for (closed_form.factorization)";
+  }
   out.factorization = ToString(f);
   MatrixX w;
   if (f == Factorization::kLdlt) {
     // The LDLT of a semidefinite matrix tolerates an exactly rank-deficient Gram at λ = 0 no
-    // better than any normal-equation method: auto leaves for the COD then.
+    // better than any normal-equation method: auto takes the eigendecomposition then.
     Eigen::LDLT<MatrixX> ldlt(g);
     KOOPCTL_DEMAND(ldlt.info() == Eigen::Success);
     w = ldlt.solve(h);
     out.rank = static_cast<int>(r);
     out.message = "LDLT of the normal equations";
-  } else {
+    // The check: normwise backward error |h - g w| / (|g| |w| + |h|), about ε for a stable
+    // solve. Above kRefineAbove one step of iterative refinement; auto leaves a solve still
+    // above kResidualLimit for the eigendecomposition.
+    double residual = BackwardError(g, h, w);
+    out.summary["relative_residual"] = residual;
+    if (residual > kRefineAbove) {
+      w += ldlt.solve(MatrixX(h - g * w));
+      residual = BackwardError(g, h, w);
+      out.summary["relative_residual_refined"] = residual;
+      out.message += ", one refinement step";
+    }
+    if (residual > kResidualLimit && config.closed_form.factorization == Factorization::kAuto) {
+      why << "; residual " << residual << " > " << kResidualLimit << ": eigendecomposition instead";
+      f = Factorization::kEig;
+      out.factorization = ToString(f);
+    }
+  }
+  out.summary["factorization_reason"] = why.str();
+  if (f == Factorization::kEig) {
+    w = EigSolve(g, h, &out);
+  } else if (f != Factorization::kLdlt) {
+    KOOPCTL_DEMAND(s != nullptr);
     MatrixX theta, y;
-    StackScaled(s, inv_scale, lambda, &theta, &y);
+    StackScaled(*s, inv_scale, lambda, &theta, &y);
     const double threshold = std::numeric_limits<double>::epsilon() * static_cast<double>(std::max(theta.rows(), theta.cols()));
     if (f == Factorization::kQr) {
       Eigen::ColPivHouseholderQR<MatrixX> qr(theta);
@@ -199,7 +287,7 @@ int ChooseRank(const VectorX& sv, long rows, long cols, const IdentifyConfig& co
 }
 
 FitOutput FitDmd(const Snapshots& s, const IdentifyConfig& config, double lambda_sum) {
-  MatrixX theta, y;
+  MatrixX theta(s.pairs, s.regressors()), y(s.pairs, s.p);
   Stack(s, &theta, &y);
   Eigen::BDCSVD<MatrixX> svd(theta, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const VectorX& sv = svd.singularValues();

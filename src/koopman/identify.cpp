@@ -3,13 +3,17 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "data_select.hpp"
 #include "fit.hpp"
+#include "lifted_pairs.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/resources.hpp"
 #include "koopctl/koopman/dictionaries/concatenation.hpp"
@@ -18,15 +22,6 @@ namespace koopctl::koopman {
 namespace {
 
 using internal::Snapshots;
-
-// Bytes the fit will hold per regressor entry (the lifted data itself, plus the stacked copy or
-// the dense Jacobian of a per-row Ceres problem).
-double MemoryFactor(const IdentifyConfig& config) {
-  if (config.method == Method::kDmd) return 3.0;  // Θ, stacked copy, U
-  if (config.solver == SolverType::kCeres) return 2.5;  // features, dense Jacobian, block overhead
-  // auto may leave LDLT for the COD of the stacked copy; ldlt alone needs only the features.
-  return config.closed_form.factorization == Factorization::kLdlt ? 1.0 : 2.0;
-}
 
 // Lifts every usable sample (index >= delay) of every episode: column k of features[e] is
 // [ψ(x̃_{d+k}); u_{d+k}; ψ_u(x_{d+k}) ⊗ u_{d+k}].
@@ -58,50 +53,26 @@ Snapshots Lift(const ConcatenatedDictionary& lift, const ConcatenatedDictionary&
   return s;
 }
 
+bool OutputMapIsSelection(const ConcatenatedDictionary& lift) {
+  for (int i = 0; i < lift.state_dim(); ++i)
+    if (lift.StateIndex(i) < 0) return false;
+  return true;
+}
+
 // C: an exact selection when every state is in the lift, else the least-squares map from the
-// lift to the current state over all usable samples.
-MatrixX FitOutputMap(const ConcatenatedDictionary& lift, const Snapshots& s, const std::vector<MatrixX>& states,
-                     std::string* how) {
-  const int n = lift.state_dim(), p = s.p;
+// lift to the current state over all usable samples (its sums came with the normal equations).
+MatrixX FitOutputMap(const ConcatenatedDictionary& lift, const internal::NormalSums& sums, std::string* how) {
+  const int n = lift.state_dim(), p = lift.size();
   MatrixX C = MatrixX::Zero(n, p);
-  bool exact = true;
-  for (int i = 0; i < n; ++i) {
-    const int j = lift.StateIndex(i);
-    if (j < 0) exact = false;
-    else C(i, j) = 1.0;
-  }
-  if (exact) {
+  if (OutputMapIsSelection(lift)) {
+    for (int i = 0; i < n; ++i) C(i, lift.StateIndex(i)) = 1.0;
     *how = "selection";
     return C;
   }
-  MatrixX zz = MatrixX::Zero(p, p), zx = MatrixX::Zero(p, n);
-  for (size_t e = 0; e < states.size(); ++e) {
-    const auto z = s.features[e].topRows(p);
-    zz.selfadjointView<Eigen::Lower>().rankUpdate(z);
-    zx.noalias() += z * states[e].bottomRows(z.cols());
-  }
-  zz = zz.selfadjointView<Eigen::Lower>();
+  const MatrixX zz = sums.gram.topLeftCorner(p, p) + sums.zz_last;
   // Complete orthogonal decomposition: a minimum-norm answer even for a redundant lift.
   *how = "least_squares";
-  return Eigen::CompleteOrthogonalDecomposition<MatrixX>(zz).solve(zx).transpose();
-}
-
-// Residual of every pair computed directly (the normal-equation shortcut |Y|² - 2 tr(W^T H) + ...
-// loses everything to cancellation when the fit is exact), in column chunks to bound the
-// temporary: the lifted sum of squares and, through C, the per-state one.
-void Residuals(const Snapshots& s, const MatrixX& W, const MatrixX& C, double* sse, VectorX* sse_state) {
-  *sse = 0;
-  *sse_state = VectorX::Zero(C.rows());
-  const MatrixX Wt = W.transpose();
-  for (const auto& f : s.features) {
-    constexpr long kChunk = 4096;
-    for (long k0 = 0; k0 + 1 < f.cols(); k0 += kChunk) {
-      const long t = std::min(kChunk, f.cols() - 1 - k0);
-      const MatrixX r = f.block(0, k0 + 1, s.p, t) - Wt * f.middleCols(k0, t);
-      *sse += r.squaredNorm();
-      *sse_state += (C * r).rowwise().squaredNorm();
-    }
-  }
+  return Eigen::CompleteOrthogonalDecomposition<MatrixX>(zz).solve(sums.zx).transpose();
 }
 
 // The fitted spec (k-means centers, scalings) in the config's order, so the model lifts exactly
@@ -119,11 +90,16 @@ DictionaryList FittedSpec(const DictionaryList& dictionary, const ConcatenatedDi
 
 struct Lifts {
   std::vector<std::string> state_names, input_names;
-  std::vector<MatrixX> states, inputs;
+  const Trajectories* data = nullptr;
+  bool own_states = false, own_inputs = false;
+  std::vector<MatrixX> state_copy, input_copy;  ///< only when the columns are not the data's own
+  const std::vector<MatrixX>& states() const { return own_states ? state_copy : data->states; }
+  const std::vector<MatrixX>& inputs() const { return own_inputs ? input_copy : data->inputs; }
   DictionaryList dictionary;
   std::shared_ptr<const ConcatenatedDictionary> lift, input_lift;
   int regressors = 0;
   long pairs = 0;
+  std::string holds_theta;  ///< why the fit holds all of Θ (empty: it streams)
 };
 
 // Selects the columns, builds the dictionaries (fitting data-driven ones) and refuses data too
@@ -136,8 +112,13 @@ Lifts Prepare(const Trajectories& data, const IdentifyConfig& config) {
   KOOPCTL_THROW_UNLESS(!l.state_names.empty(), src << ": state: expected at least one state column, got []");
   KOOPCTL_THROW_UNLESS(config.method != Method::kEdmd || l.input_names.empty(),
                        src << ": input: method edmd has no input (use edmdc), got " << l.input_names.size() << " names");
-  l.states = internal::SelectColumns(data, l.state_names, true, src + ": state");
-  l.inputs = internal::SelectColumns(data, l.input_names, false, src + ": input");
+  // The data's own episode matrices when the columns are all of them in order: a copy of 10M
+  // samples would cost as much as the data.
+  l.data = &data;
+  l.own_states = l.state_names != data.state_names;
+  l.own_inputs = l.input_names != data.input_names || data.inputs.size() != data.states.size();
+  if (l.own_states) l.state_copy = internal::SelectColumns(data, l.state_names, true, src + ": state");
+  if (l.own_inputs) l.input_copy = internal::SelectColumns(data, l.input_names, false, src + ": input");
   l.dictionary = config.dictionary;
   if (config.method == Method::kDmd) {
     KOOPCTL_THROW_UNLESS(l.dictionary.specs.size() == 1 && std::holds_alternative<IdentitySpec>(l.dictionary.specs[0].value),
@@ -147,23 +128,40 @@ Lifts Prepare(const Trajectories& data, const IdentifyConfig& config) {
   DictionaryContext context;
   context.state_names = l.state_names;
   context.input_names = l.input_names;
-  context.data = &l.states;
+  context.data = &l.states();
   context.seed = config.seed;
   context.where = src + ": dictionary";
   BuildModelDictionaries(l.dictionary, context, &l.lift, &l.input_lift);
   KOOPCTL_THROW_UNLESS(config.method == Method::kEdmdc || l.input_lift->size() == 0,
                        src << ": dictionary: input_product needs method edmdc, got " << ToString(config.method));
   l.regressors = l.lift->size() + static_cast<int>(l.input_names.size()) + l.input_lift->size();
-  const double bytes = 8.0 * static_cast<double>(data.samples()) * l.regressors * MemoryFactor(config);
+  // A solve that needs all of Θ holds it (and its copies); the others stream it in chunks and
+  // hold the partial normal equations of a wave and a chunk per thread.
+  double per_entry = 0;
+  l.holds_theta = internal::NeedsAllOfTheta(config, &per_entry);
+  const int r = l.regressors, p = l.lift->size();
+  std::ostringstream what;
+  double bytes = 0;
+  if (!l.holds_theta.empty()) {
+    bytes = static_cast<double>(data.samples()) * r * per_entry;
+    what << r << " regressors x " << data.samples() << " samples (all of Θ, for " << l.holds_theta << ")";
+  } else {
+    long chunks = 0;
+    for (const auto& e : l.states())
+      chunks += (std::max(1L, e.rows() - l.lift->delay() - 1) + internal::kChunkPairs - 1) / internal::kChunkPairs;
+    const long wave = std::min(chunks, internal::LiftedPairs::WaveFor(r, p));
+    const double partial = static_cast<double>(r) * (r + p + 1) + (OutputMapIsSelection(*l.lift) ? 0.0 : p * (p + 4.0));
+    bytes = 8.0 * ((static_cast<double>(wave) + 1) * partial +
+                   tbb::this_task_arena::max_concurrency() * static_cast<double>(r) * (internal::kChunkPairs + 1));
+    what << r << " regressors streamed in chunks of " << internal::kChunkPairs << " pairs (" << wave
+         << " partial normal equations and a chunk per thread)";
+  }
   const double gib = bytes / (1ULL << 30);
-  KOOPCTL_THROW_UNLESS(gib <= config.max_memory_gib,
-                       src << ": dictionary: " << l.regressors << " regressors x " << data.samples()
-                           << " samples would need about " << gib << " GiB, above max_memory_gib = "
-                           << config.max_memory_gib);
+  KOOPCTL_THROW_UNLESS(gib <= config.max_memory_gib, src << ": dictionary: " << what.str() << " would need about " << gib
+                                                         << " GiB, above max_memory_gib = " << config.max_memory_gib);
   // Then the process-wide budget (core/resources.hpp), which is lower on a small machine.
-  CheckMemory(bytes, src + ": dictionary",
-              std::to_string(l.regressors) + " regressors x " + std::to_string(data.samples()) + " samples");
-  for (const auto& e : l.states) l.pairs += std::max(0L, e.rows() - l.lift->delay() - 1);
+  CheckMemory(bytes, src + ": dictionary", what.str());
+  for (const auto& e : l.states()) l.pairs += std::max(0L, e.rows() - l.lift->delay() - 1);
   KOOPCTL_THROW_UNLESS(l.pairs >= l.regressors,
                        src << ": dictionary: " << l.pairs << " snapshot pairs in " << data.source << " for "
                            << l.regressors << " regressors (" << l.lift->size() << " lifted + "
@@ -175,14 +173,15 @@ Lifts Prepare(const Trajectories& data, const IdentifyConfig& config) {
 // The one-step solve. A robust loss starts from the closed form and reweights it (IRLS) unless
 // loss.method asks for the per-row Levenberg–Marquardt solve; the squared loss on solver ceres is
 // the same linear least-squares problem as the closed form, so it is solved as one.
-internal::FitOutput Solve(const Snapshots& s, const MatrixX& gram, const MatrixX& cross, const IdentifyConfig& config,
-                          double lambda_sum, const VectorX& scale) {
-  if (config.method == Method::kDmd) return internal::FitDmd(s, config, lambda_sum);
+// `s` holds all of Θ when the fit needs it (Prepare's holds_theta), else it is null.
+internal::FitOutput Solve(const Snapshots* s, const MatrixX& gram, const MatrixX& cross, long pairs,
+                          const IdentifyConfig& config, double lambda_sum, const VectorX& scale) {
+  if (config.method == Method::kDmd) return internal::FitDmd(*s, config, lambda_sum);
   const bool robust = config.loss.type != LossType::kSquared;
   if (robust && config.loss.method.value_or(RobustMethod::kIrls) == RobustMethod::kLevenbergMarquardt)
-    return internal::FitCeres(s, config, lambda_sum);
-  internal::FitOutput fit = internal::FitClosedForm(s, gram, cross, config, lambda_sum, scale);
-  if (robust) return internal::FitIrls(s, config, lambda_sum, std::move(fit));
+    return internal::FitCeres(*s, config, lambda_sum);
+  internal::FitOutput fit = internal::FitClosedForm(gram, cross, pairs, config, lambda_sum, scale, s);
+  if (robust) return internal::FitIrls(*s, config, lambda_sum, std::move(fit));
   if (config.solver == SolverType::kCeres) {
     fit.message += " (solver ceres with the squared loss: the same linear least squares, solved in closed form; "
                    "Levenberg-Marquardt would re-form the Gram for every row)";
@@ -212,9 +211,13 @@ std::string IdentifyResult::Summary() const {
   for (int i = 0; i < model.state_dim(); ++i) out << " " << model.state_names()[i] << " " << residual_rms_per_state[i];
   out << "\n  time:";
   // In the order the phases run (the JSON object sorts its keys).
-  for (const char* phase : {"read", "dictionary", "lift", "normal_equations", "solve", "diagnostics", "model"}) {
+  for (const char* phase :
+       {"read", "dictionary", "lift", "lift_and_normal_equations", "normal_equations", "solve", "residuals", "diagnostics",
+        "model"}) {
     const std::string key = std::string(phase) + "_s";
-    if (timing.contains(key)) out << " " << phase << " " << timing[key].get<double>() << " s,";
+    std::string label = phase;
+    std::replace(label.begin(), label.end(), '_', ' ');
+    if (timing.contains(key)) out << " " << label << " " << timing[key].get<double>() << " s,";
   }
   out << " total " << seconds << " s\n";
   return out.str();
@@ -234,35 +237,52 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
   data.Validate();
   const Lifts l = Prepare(data, config);
   timing["dictionary_s"] = lap();
-  Snapshots s = Lift(*l.lift, *l.input_lift, l.states, l.inputs);
-  timing["lift_s"] = lap();
-  KOOPCTL_DEMAND(s.pairs == l.pairs);
-  MatrixX gram, cross;
-  internal::NormalEquations(s, &gram, &cross);
-  timing["normal_equations_s"] = lap();
-  const double lambda_sum = config.AbsoluteLambda(s.pairs);
-  const VectorX scale = config.scale == Scaling::kStandardize ? internal::RegressorScales(s, gram) : VectorX();
-  internal::FitOutput fit = Solve(s, gram, cross, config, lambda_sum, scale);
+  // Θ in memory only for the fits that need all of it; the rest lift it chunk by chunk, once for
+  // the normal equations and once for the residuals.
+  std::optional<Snapshots> s;
+  std::optional<internal::LiftedPairs> pairs_source;
+  if (!l.holds_theta.empty()) {
+    s = Lift(*l.lift, *l.input_lift, l.states(), l.inputs());
+    KOOPCTL_DEMAND(s->pairs == l.pairs);
+    timing["lift_s"] = lap();
+    pairs_source.emplace(*s, l.states(), l.lift->delay());
+  } else {
+    pairs_source.emplace(*l.lift, *l.input_lift, l.states(), l.inputs());
+  }
+  const internal::LiftedPairs& data_pairs = *pairs_source;
+  KOOPCTL_DEMAND(data_pairs.pairs() == l.pairs);
+  const internal::NormalSums sums = internal::NormalEquations(data_pairs, !OutputMapIsSelection(*l.lift));
+  const MatrixX& gram = sums.gram;
+  const MatrixX& cross = sums.cross;
+  // Streaming lifts while it sums: one phase.
+  timing[s ? "normal_equations_s" : "lift_and_normal_equations_s"] = lap();
+  const long n_pairs = data_pairs.pairs();
+  const int p = data_pairs.p(), q = data_pairs.q();
+  const double lambda_sum = config.AbsoluteLambda(n_pairs);
+  const VectorX scale =
+      config.scale == Scaling::kStandardize ? internal::RegressorScales(sums.sum, gram, n_pairs) : VectorX();
+  internal::FitOutput fit = Solve(s ? &*s : nullptr, gram, cross, n_pairs, config, lambda_sum, scale);
   std::string c_how;
-  MatrixX C = FitOutputMap(*l.lift, s, l.states, &c_how);
+  MatrixX C = FitOutputMap(*l.lift, sums, &c_how);
   if (config.multi_step() || config.stability) {
-    const VectorX d = scale.size() ? scale : VectorX(VectorX::Ones(s.regressors()));
-    internal::FitForControl({s, gram, cross, config, lambda_sum, d, l.states, l.lift->delay(), C}, &fit);
+    const VectorX d = scale.size() ? scale : VectorX(VectorX::Ones(data_pairs.regressors()));
+    internal::FitForControl({*s, gram, cross, config, lambda_sum, d, l.states(), l.lift->delay(), C}, &fit);
   }
   timing["solve_s"] = lap();
   double sse = 0;
   VectorX sse_state;
-  Residuals(s, fit.W, C, &sse, &sse_state);
+  internal::Residuals(data_pairs, fit.W, C, &sse, &sse_state);
+  timing["residuals_s"] = lap();  // a second pass over the pairs
   Eigen::SelfAdjointEigenSolver<MatrixX> eig(gram, Eigen::EigenvaluesOnly);
   const VectorX ev = eig.eigenvalues().cwiseMax(0.0);
   const double cond = ev[0] > 0 ? std::sqrt(ev[ev.size() - 1] / ev[0]) : INFINITY;
   const int numerical_rank = static_cast<int>((ev.array() > ev[ev.size() - 1] * 1e-14 * l.regressors).count());
   timing["diagnostics_s"] = lap();
 
-  const double pairs = static_cast<double>(std::max(1L, s.pairs));
+  const double pairs = static_cast<double>(std::max(1L, n_pairs));
   const VectorX residual_state = (sse_state / pairs).cwiseSqrt();
   nlohmann::json fit_json = {
-      {"snapshots", s.pairs},
+      {"snapshots", n_pairs},
       {"regressors", l.regressors},
       {"residual_rms", std::sqrt(sse / pairs)},
       {"residual_rms_per_state", nlohmann::json(schema::VectorToJson(residual_state))},
@@ -284,6 +304,10 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
       {"time", data.time},
   };
   if (!fit.factorization.empty()) fit_json["factorization"] = fit.factorization;
+  if (fit.summary.contains("factorization_reason")) fit_json["factorization_reason"] = fit.summary["factorization_reason"];
+  fit_json["theta"] = l.holds_theta.empty()
+                          ? "streamed in chunks of " + std::to_string(internal::kChunkPairs) + " pairs"
+                          : "held in memory: " + l.holds_theta;
   // The fits for control, where they ran (a one-step model's fit stays as it was).
   for (const char* key : {"multi_step", "stability", "one_step_residual_ratio"})
     if (fit.summary.contains(key)) fit_json[key] = fit.summary[key];
@@ -292,14 +316,14 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
   if (scale.size())
     fit_json["scale"] = {{"type", "standardize"}, {"factors", nlohmann::json(schema::VectorToJson(scale))},
                          {"note", "A and B are in original units: the factors are already folded back"}};
-  MatrixX A = fit.W.topRows(s.p).transpose(), B = fit.W.bottomRows(s.q).transpose();
+  MatrixX A = fit.W.topRows(p).transpose(), B = fit.W.bottomRows(q).transpose();
   IdentifyResult out(KoopmanModel(config.method, data.dt, l.state_names, l.input_names,
                                   FittedSpec(l.dictionary, *l.lift, *l.input_lift), std::move(A), std::move(B),
                                   std::move(C), std::move(fit_json), config.source));
   timing["model_s"] = lap();  // spectrum and generator (matrix logarithm)
   out.status = fit.converged ? IdentifyStatus::kConverged : IdentifyStatus::kNoConvergence;
   out.message = fit.message;
-  out.snapshots = s.pairs;
+  out.snapshots = n_pairs;
   out.regressors = l.regressors;
   out.residual_rms = std::sqrt(sse / pairs);
   out.residual_rms_per_state = residual_state;

@@ -13,6 +13,7 @@ target_sources(koopctl PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/trajectories.cpp
   ${CMAKE_CURRENT_LIST_DIR}/model.cpp
   ${CMAKE_CURRENT_LIST_DIR}/identify.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/lifted_pairs.cpp
   ${CMAKE_CURRENT_LIST_DIR}/fit_closed_form.cpp
   ${CMAKE_CURRENT_LIST_DIR}/fit_ceres.cpp
   ${CMAKE_CURRENT_LIST_DIR}/fit_irls.cpp

@@ -6,6 +6,9 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "cli_helpers.hpp"
 
@@ -96,8 +99,19 @@ TEST(RobustCliTest, IdentifyStatesItsSnapshotEstimateBeforeFitting) {
   const auto r = RunCli("identify " + (dir / "d.csv").string() + " --config " +
                         SourcePath("problems/arm_identify.json") + " --out " + out.string());
   ::unsetenv("KOOPCTL_MEMORY_LIMIT");
-  ExpectBadInput(r, "arm_identify.json: dictionary: 153 regressors x 2000 samples would need about", out);
+  // Streamed (issue 19): a wave of partial normal equations and a chunk of Θ per thread.
+  ExpectBadInput(r, "arm_identify.json: dictionary: 153 regressors streamed in chunks of 1024 pairs", out);
   EXPECT_NE(r.err.find("more than the memory budget of 1 MiB (KOOPCTL_MEMORY_LIMIT=1M)"), std::string::npos) << r.err;
+  // The COD of the stacked Θ holds all of it.
+  nlohmann::json cod = nlohmann::json::parse(ReadText(SourcePath("problems/arm_identify.json")));
+  cod["closed_form"] = {{"factorization", "cod"}};
+  Write(dir / "cod.json", cod.dump());
+  ::setenv("KOOPCTL_MEMORY_LIMIT", "1M", 1);
+  const auto c = RunCli("identify " + (dir / "d.csv").string() + " --config " + (dir / "cod.json").string() +
+                        " --out " + out.string());
+  ::unsetenv("KOOPCTL_MEMORY_LIMIT");
+  ExpectBadInput(c, "cod.json: dictionary: 153 regressors x 2000 samples (all of Θ, for factorization cod) would need "
+                    "about", out);
 }
 
 TEST(RobustCliTest, AnInlineRecipeCollectsWithTheProblemsIntegrator) {

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Core>
+
 #include "koopctl/koopman/koopman.hpp"
 
 namespace {
@@ -15,31 +17,33 @@ using koopctl::MatrixX;
 using koopctl::VectorX;
 using namespace koopctl::koopman;
 
-const Trajectories& Data() {
-  static const Trajectories data = [] {
-    Trajectories d;
-    d.dt = 0.01;
-    d.state_names = {"q1", "q2", "dq1", "dq2"};
-    d.input_names = {"tau1", "tau2"};
-    d.source = "bench";
-    std::mt19937_64 rng(1);
-    std::normal_distribution<double> normal(0.0, 1.0);
-    for (int e = 0; e < 20; ++e) {  // 20 x 10,001 samples = 200,000 pairs
-      MatrixX X(10001, 4), U(10001, 2);
-      for (long i = 0; i < U.size(); ++i) U.data()[i] = normal(rng);
-      for (int i = 0; i < 4; ++i) X(0, i) = normal(rng);
-      for (long k = 0; k + 1 < X.rows(); ++k) {
-        const double gain = 1.0 / (2.0 + std::cos(X(k, 1)));
-        X(k + 1, 0) = X(k, 0) + 0.01 * X(k, 2);
-        X(k + 1, 1) = X(k, 1) + 0.01 * X(k, 3);
-        X(k + 1, 2) = 0.99 * X(k, 2) + 0.01 * (-9.81 * std::sin(X(k, 0)) + gain * U(k, 0));
-        X(k + 1, 3) = 0.99 * X(k, 3) + 0.01 * (-9.81 * std::sin(X(k, 0) + X(k, 1)) + gain * U(k, 1));
-      }
-      d.states.push_back(X);
-      d.inputs.push_back(U);
+Trajectories MakeData(int episodes, std::uint64_t seed) {
+  Trajectories d;
+  d.dt = 0.01;
+  d.state_names = {"q1", "q2", "dq1", "dq2"};
+  d.input_names = {"tau1", "tau2"};
+  d.source = "bench";
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int e = 0; e < episodes; ++e) {  // 10,000 pairs each
+    MatrixX X(10001, 4), U(10001, 2);
+    for (long i = 0; i < U.size(); ++i) U.data()[i] = normal(rng);
+    for (int i = 0; i < 4; ++i) X(0, i) = normal(rng);
+    for (long k = 0; k + 1 < X.rows(); ++k) {
+      const double gain = 1.0 / (2.0 + std::cos(X(k, 1)));
+      X(k + 1, 0) = X(k, 0) + 0.01 * X(k, 2);
+      X(k + 1, 1) = X(k, 1) + 0.01 * X(k, 3);
+      X(k + 1, 2) = 0.99 * X(k, 2) + 0.01 * (-9.81 * std::sin(X(k, 0)) + gain * U(k, 0));
+      X(k + 1, 3) = 0.99 * X(k, 3) + 0.01 * (-9.81 * std::sin(X(k, 0) + X(k, 1)) + gain * U(k, 1));
     }
-    return d;
-  }();
+    d.states.push_back(X);
+    d.inputs.push_back(U);
+  }
+  return d;
+}
+
+const Trajectories& Data() {
+  static const Trajectories data = MakeData(20, 1);  // 200,000 pairs
   return data;
 }
 
@@ -87,5 +91,73 @@ void BM_AffineStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_AffineStep)->Unit(benchmark::kMicrosecond);
+
+// Issue 19: the fit at 400k snapshot pairs against the Gram floor. mono3 is monomials to degree 3
+// (35 functions, 37 regressors); the recommended lift is problems/arm_identify.json's (153).
+// held_out_nrmse is the mean one-step nrmse on 40,000 other pairs, to compare the solves.
+const Trajectories& Data400k() {
+  static const Trajectories data = MakeData(40, 2);
+  return data;
+}
+const Trajectories& HeldOut() {
+  static const Trajectories data = MakeData(4, 3);
+  return data;
+}
+
+nlohmann::json Lift(const std::string& name) {
+  if (name == "mono3") return {{{"type", "monomials"}, {"degree", 3}}};
+  return {{{"type", "identity"}},
+          {{"type", "trig"}, {"of", {"q1", "q2"}}, {"sums", "pairs"}},
+          {{"type", "hermite"}, {"degree", 4}},
+          {{"type", "input_product"}, {"dictionary", {{{"type", "trig"}, {"of", {"q2"}}}, {{"type", "hermite"}, {"degree", 3}}}}}};
+}
+
+void Identify400k(benchmark::State& state, const std::string& lift, const std::string& factorization) {
+  const IdentifyConfig config = IdentifyConfig::FromJson(
+      {{"method", "edmdc"},
+       {"dictionary", Lift(lift)},
+       {"regularization", {{"type", "ridge"}, {"lambda", 3e-11}}},
+       {"closed_form", {{"factorization", factorization}}}},
+      "bench.json");
+  for (auto _ : state) {
+    const IdentifyResult result = Identify(Data400k(), config);
+    benchmark::DoNotOptimize(result.model.A().data());
+    state.counters["snapshots"] = static_cast<double>(result.snapshots);
+    state.counters["regressors"] = result.regressors;
+    state.counters["effective_rank"] = result.effective_rank;
+    state.counters["cond_regularized"] = result.condition_regularized;
+    for (const auto& [phase, seconds] : result.timing.items()) state.counters[phase] = seconds.get<double>();
+    state.PauseTiming();
+    state.counters["held_out_nrmse"] = Validate(result.model, HeldOut(), 1).nrmse.mean();
+    state.ResumeTiming();
+  }
+}
+BENCHMARK_CAPTURE(Identify400k, mono3_auto, "mono3", "auto")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(Identify400k, recommended_auto, "recommended", "auto")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(Identify400k, recommended_ldlt, "recommended", "ldlt")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(Identify400k, recommended_cod, "recommended", "cod")->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The floor: one Gram of N x r stacked regressors, as BLAS dsyrk (the lower triangle, N r² / 2
+// multiply-adds) and as Eigen's plain product (N r²). N = 100,000: the time scales with N.
+void GramFloor(benchmark::State& state, bool triangle) {
+  const long n = 100000, r = state.range(0);
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  MatrixX theta(r, n);  // column k is θ_k, as identify's chunks hold it
+  for (long i = 0; i < theta.size(); ++i) theta.data()[i] = normal(rng);
+  MatrixX gram(r, r);
+  for (auto _ : state) {
+    gram.setZero();
+    if (triangle) gram.selfadjointView<Eigen::Lower>().rankUpdate(theta);
+    else gram.noalias() = theta * theta.transpose();
+    benchmark::DoNotOptimize(gram.data());
+  }
+  state.counters["multiply_adds_per_s"] = benchmark::Counter(
+      static_cast<double>(n) * r * r * (triangle ? 0.5 : 1.0), benchmark::Counter::kIsIterationInvariantRate);
+}
+void BM_GramSyrk(benchmark::State& state) { GramFloor(state, true); }
+void BM_GramProduct(benchmark::State& state) { GramFloor(state, false); }
+BENCHMARK(BM_GramSyrk)->Arg(37)->Arg(153)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GramProduct)->Arg(37)->Arg(153)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -5,4 +5,5 @@ koopctl_add_test(koopman
   ${CMAKE_CURRENT_SOURCE_DIR}/validate_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/config_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/regularization_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/streaming_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/control_fit_test.cpp)

@@ -85,7 +85,8 @@ TEST(Regularization, RidgeEqualsThePerSampleNormalEquations) {
 
 // Two identical lifted columns (identity and degree-1 monomials): ΘᵀΘ is exactly singular. The
 // minimum-norm least-squares answer splits each coefficient evenly between the twins, so A's
-// block on each copy is A/2; auto must leave LDLT for the rank-revealing COD and say rank n.
+// block on each copy is A/2. auto (λ = 0, numerically singular) must take the rank-revealing
+// eigendecomposition of the Gram and say rank n + m; the COD of the stacked Θ gives the same.
 TEST(Regularization, RankDeficientLiftGetsTheMinimumNormSolution) {
   std::mt19937_64 rng(12);
   const MatrixX A = RandomStable(3, rng), B = RandomMatrix(3, 2, rng);
@@ -94,16 +95,26 @@ TEST(Regularization, RankDeficientLiftGetsTheMinimumNormSolution) {
                                         {"dictionary", {{{"type", "identity"}}, {{"type", "monomials"}, {"degree", 1}}}},
                                         {"regularization", {{"type", "ridge"}, {"lambda", 0}}}}));
   ASSERT_EQ(r.model.lifted_dim(), 6);
-  EXPECT_EQ(r.model.fit()["factorization"], "cod");
+  EXPECT_EQ(r.model.fit()["factorization"], "eig");
   EXPECT_EQ(r.effective_rank, 3 + 2);
   EXPECT_EQ(r.rank, 5);
-  // Rows of z+ for the first copy (the identity): [A/2, A/2] on z, B on u. 1e-9: exact data,
-  // cond of the non-degenerate part ~ 10; the COD's rank cut leaves rounding only.
-  const MatrixX top = r.model.A().topRows(3);
-  EXPECT_LT((top.leftCols(3) - A / 2).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT((top.rightCols(3) - A / 2).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT((r.model.B().topRows(3) - B).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT(r.residual_rms, 1e-9);
+  for (const char* factorization : {"auto", "cod"}) {
+    SCOPED_TRACE(factorization);
+    const auto f = factorization == std::string("auto")
+                       ? r
+                       : Identify(data, Config({{"method", "edmdc"},
+                                                {"dictionary", {{{"type", "identity"}}, {{"type", "monomials"}, {"degree", 1}}}},
+                                                {"regularization", {{"type", "ridge"}, {"lambda", 0}}},
+                                                {"closed_form", {{"factorization", factorization}}}}));
+    EXPECT_EQ(f.effective_rank, 3 + 2);
+    // Rows of z+ for the first copy (the identity): [A/2, A/2] on z, B on u. 1e-9: exact data,
+    // cond of the non-degenerate part ~ 10; the rank cut leaves rounding only.
+    const MatrixX top = f.model.A().topRows(3);
+    EXPECT_LT((top.leftCols(3) - A / 2).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((top.rightCols(3) - A / 2).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((f.model.B().topRows(3) - B).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT(f.residual_rms, 1e-9);
+  }
 }
 
 // Standardization: without λ, least squares is invariant to column scaling (same model); with λ

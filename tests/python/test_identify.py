@@ -1,6 +1,6 @@
 """koopctl's CSVs and identification checked with independent Python tools (Debian's
 python3-pandas and python3-numpy): the files load with library defaults, and the solve of the
-recommended config matches numpy.linalg.lstsq."""
+recommended config predicts as numpy.linalg.lstsq's solve (its COD, asked for, matches lstsq)."""
 
 import json
 import os
@@ -72,7 +72,16 @@ def test_recommended_config_matches_numpy_lstsq_and_beats_truncated_svd(work):
     koopctl("identify", work / "train.csv", "--config", config, "--out", work / "model.json",
             "--lifted", work / "lifted.csv", "--quiet")
     model = json.loads((work / "model.json").read_text())
-    A, B = np.array(model["A"]), np.array(model["B"])
+    # auto solves the normal equations (LDLT); the COD of the stacked Θ, asked for, is the solve
+    # whose coefficients match lstsq. Both must predict alike (issue 19: held-out nrmse to 1e-5).
+    assert model["fit"]["factorization"] == "ldlt", model["fit"].get("factorization_reason")
+    cod_config = json.loads(config.read_text())
+    cod_config["closed_form"] = {"factorization": "cod"}
+    (work / "cod_config.json").write_text(json.dumps(cod_config))
+    koopctl("identify", work / "train.csv", "--config", work / "cod_config.json", "--out", work / "cod_model.json",
+            "--quiet")
+    cod_model = json.loads((work / "cod_model.json").read_text())
+    A, B = np.array(cod_model["A"]), np.array(cod_model["B"])
     p = A.shape[0]
     theta, y = lifted_pairs(work / "lifted.csv", p)
     n, r = theta.shape
@@ -101,13 +110,15 @@ def test_recommended_config_matches_numpy_lstsq_and_beats_truncated_svd(work):
     svd_model["eigenvalues"] = []
     (work / "svd_model.json").write_text(json.dumps(svd_model))
     nrmse = {}
-    for name in ("model", "svd_model"):
+    for name in ("model", "cod_model", "svd_model"):
         for h in (1, 10):
             koopctl("validate", work / f"{name}.json", work / "test.csv", "--horizon", h,
                     "--out", work / f"{name}_{h}.json")
             nrmse[name, h] = np.array(json.loads((work / f"{name}_{h}.json").read_text())["nrmse"])
     for h in (1, 10):
-        rec, svd = nrmse["model", h].mean(), nrmse["svd_model", h].mean()
-        print(f"horizon {h}: mean held-out nrmse recommended {rec:.4g}, truncated SVD {svd:.4g}")
+        rec, cod, svd = nrmse["model", h].mean(), nrmse["cod_model", h].mean(), nrmse["svd_model", h].mean()
+        print(f"horizon {h}: mean held-out nrmse recommended {rec:.4g}, cod {cod:.4g}, truncated SVD {svd:.4g}")
+        # Measured 1e-9 (LDLT against COD, numpy's Cholesky gives the same): the issue's bar is 1e-5.
+        assert abs(rec - cod) <= 1e-5 * cod
         # Measured on this data: 0.99995 (horizon 1) and 0.9986 (horizon 10) of the SVD's.
         assert rec <= svd

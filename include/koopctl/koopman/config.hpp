@@ -14,11 +14,20 @@
 //     constant) before the solve, so that λ weighs every feature alike; the factors are stored in
 //     the model's fit and folded back into A and B, which stay in the original units. No
 //     centering: z+ = A z + B φ has no intercept to absorb it.
-//   closed_form.factorization: ldlt solves the normal equations (memory O(regressors²)); qr is a
-//     column-pivoting QR of the stacked regressors; cod a complete orthogonal decomposition of
-//     [Θ/√N; √λ I] (minimum-norm least squares, numpy.linalg.lstsq's answer, with LAPACK's rank
-//     threshold |r_ii| <= ε max(rows, cols) |r_11|); auto: ldlt when the condition number of
-//     ΘᵀΘ/N + λI is at most 1e6 (LDLT's error is about ε times that: 1e-10), else cod.
+//   closed_form.factorization: ldlt solves the normal equations ΘᵀΘ/N + λI (memory O(regressors²)),
+//     with a residual check (normwise backward error in the fit's solver_summary; one step of
+//     iterative refinement above 1e-14); eig is the symmetric eigendecomposition of the same
+//     p x p matrix, rank-revealing: eigenvalues at or below regressors · ε · λ_max (the rounding
+//     level of a computed Gram) are dropped, the minimum-norm answer. Both read only the normal
+//     equations, which identify accumulates from Θ in fixed-size chunks without holding it
+//     (lifted_pairs.hpp). qr is a column-pivoting QR of the stacked regressors; cod a complete
+//     orthogonal decomposition of [Θ/√N; √λ I] (minimum-norm least squares, numpy.linalg.lstsq's
+//     answer, with LAPACK's rank threshold |r_ii| <= ε max(rows, cols) |r_11|): both hold all of
+//     Θ (about 3 copies), refused against max_memory_gib and the memory budget. auto: ldlt, by
+//     the accuracy it buys (backward stable; with λ > 0 it predicts as the cod does, to 1e-8 in
+//     held-out nrmse on the paper's data at cond 1e16, though coefficients in directions Θ does
+//     not resolve differ), unless the Gram is numerically singular and λ = 0 (then eig, the
+//     minimum-norm answer) or LDLT's residual stays above 1e-10 (then eig); cod only when asked.
 //   time.tolerance (default 2e-3): a step may differ from the mean step by this fraction of it, so
 //     that a log printed with few digits is not taken for a jittered one (a 128 Hz log up to 1 s
 //     printed with 5 significant digits has steps off by up to 1.3e-3). resample "linear" puts
@@ -63,7 +72,7 @@ enum class Method { kDmd, kEdmd, kEdmdc };
 enum class SolverType { kClosedForm, kCeres };
 enum class RegularizationType { kRidge, kStls };
 enum class LossType { kSquared, kHuber, kCauchy };
-enum class Factorization { kAuto, kLdlt, kQr, kCod };
+enum class Factorization { kAuto, kLdlt, kEig, kQr, kCod };
 enum class Scaling { kNone, kStandardize };
 enum class Resample { kNone, kLinear };
 enum class Objective { kOneStep, kMultiStep };
@@ -96,6 +105,7 @@ inline std::span<const schema::Choice<LossType>> Choices(LossType) {
 inline std::span<const schema::Choice<Factorization>> Choices(Factorization) {
   static constexpr schema::Choice<Factorization> kNames[] = {{Factorization::kAuto, "auto"},
                                                              {Factorization::kLdlt, "ldlt"},
+                                                             {Factorization::kEig, "eig"},
                                                              {Factorization::kQr, "qr"},
                                                              {Factorization::kCod, "cod"}};
   return kNames;
@@ -165,7 +175,7 @@ struct ClosedFormOptions {
   Factorization factorization = Factorization::kAuto;
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(schema::Nvp("factorization", &factorization, "auto: ldlt if well conditioned, else cod (see config.hpp)"));
+    a->Visit(schema::Nvp("factorization", &factorization, "auto: ldlt, eig when singular and unregularized (see config.hpp)"));
   }
 };
 
