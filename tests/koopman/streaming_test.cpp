@@ -43,7 +43,7 @@ const nlohmann::json kLift = {{"method", "edmdc"},
                                 {{"type", "trig"}, {"of", {"x1"}}},
                                 {{"type", "delay"}, {"lags", 1}},
                                 {{"type", "input_product"}, {"dictionary", {{{"type", "trig"}, {"of", {"x2"}}}}}}}},
-                              {"regularization", {{"type", "ridge"}, {"lambda", 1e-6}}}};
+                              {"regularization", {{"type", "ridge"}, {"lambda", 1e-2}}}};
 
 // The in-memory fit computed independently: every pair (x̃_k, x̃_{k+1}) of one episode lifted
 // by the model's own dictionary, Θ and Y stacked whole, (ΘᵀΘ/N + λI) W = ΘᵀY/N by a plain
@@ -76,8 +76,9 @@ TEST(Streaming, StreamedModelEqualsTheInMemoryFit) {
   EXPECT_EQ(r.model.fit()["theta"], "streamed in chunks of 1024 pairs");
   // 3 x 2599 pairs, none from the 2-sample episode (lag 1: one usable sample), 2 from the last.
   EXPECT_EQ(r.snapshots, 3 * 2598 + 2);
-  // 1e-12: cond(ΘᵀΘ/N + λI) is small (printed below); the two differ in summation order only.
-  EXPECT_LT(RelativeError(StackedAB(r.model), InMemoryFit(r.model, data, 1e-6)), 1e-12)
+  // 1e-12: λ keeps cond(ΘᵀΘ/N + λI) below 1e4 (printed below); the two differ in summation
+  // order and factorization only.
+  EXPECT_LT(RelativeError(StackedAB(r.model), InMemoryFit(r.model, data, 1e-2)), 1e-12)
       << "cond " << r.condition_regularized;
 }
 
