@@ -6,18 +6,10 @@
 
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/joint_names.hpp"
+#include "model_joints.hpp"
 
 namespace koopctl::control {
 namespace {
-
-int IndexOf(const std::vector<std::string>& names, const std::string& name, const std::string& where,
-            const char* what, int joints) {
-  const auto it = std::find(names.begin(), names.end(), name);
-  KOOPCTL_THROW_UNLESS(it != names.end(), where << ": the Koopman model has no " << what << " \"" << name
-                                                << "\"; KFOSMC on " << joints << " joints needs states q1..q"
-                                                << joints << ", dq1..dq" << joints << " and inputs tau1..tau" << joints);
-  return static_cast<int>(it - names.begin());
-}
 
 FractionalSurface::Params Broadcast(const FosmcParams& p) {
   // Joint i's gains act on both its angle (y_i) and its velocity (y_{i+N}).
@@ -49,11 +41,15 @@ Kfosmc::Kfosmc(const FosmcParams& params, std::shared_ptr<const koopman::Koopman
       surface_(params_.Surface(), period) {
   if (torque_limit_) schema::ResolveJoints(&*torque_limit_, joints_, where + ".torque_limit", "the Koopman model's arm");
   const std::vector<std::string> states = JointStateNames(joints_), inputs = JointInputNames(joints_);
-  for (const auto& name : states) state_index_.push_back(IndexOf(model_->state_names(), name, where, "state", joints_));
+  for (const auto& name : states) {
+    state_index_.push_back(internal::ModelIndexOf(model_->state_names(), name, where, "state", "KFOSMC", joints_));
+  }
   KOOPCTL_THROW_UNLESS(model_->state_dim() == 2 * joints_, where << ": the Koopman model has "
                                                                  << model_->state_dim() << " states; expected "
                                                                  << 2 * joints_);
-  for (const auto& name : inputs) input_index_.push_back(IndexOf(model_->input_names(), name, where, "input", joints_));
+  for (const auto& name : inputs) {
+    input_index_.push_back(internal::ModelIndexOf(model_->input_names(), name, where, "input", "KFOSMC", joints_));
+  }
   KOOPCTL_THROW_UNLESS(model_->input_dim() == joints_, where << ": the Koopman model has "
                                                              << model_->input_dim() << " inputs; expected " << joints_);
   if (model_->delay() > 0) {

@@ -13,6 +13,7 @@
 
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/joint_names.hpp"
+#include "model_joints.hpp"
 
 namespace koopctl::control {
 namespace {
@@ -29,16 +30,6 @@ double ThreadCpuSeconds() {
 long WholeMultiple(double ratio) {
   const long k = std::lround(ratio);
   return k >= 1 && std::abs(ratio - static_cast<double>(k)) <= 1e-9 * ratio ? k : 0;
-}
-
-int IndexOf(const std::vector<std::string>& names, const std::string& name, const std::string& where,
-            const char* what, int joints) {
-  const auto it = std::find(names.begin(), names.end(), name);
-  KOOPCTL_THROW_UNLESS(it != names.end(), where << ".model: the Koopman model has no " << what << " \"" << name
-                                                << "\"; koopman_mpc on " << joints << " joints needs states q1..q"
-                                                << joints << ", dq1..dq" << joints << " and inputs tau1..tau"
-                                                << joints);
-  return static_cast<int>(it - names.begin());
 }
 
 void ToAlglib(const VectorX& v, alglib::real_1d_array* out) {
@@ -125,8 +116,13 @@ KoopmanMpc::KoopmanMpc(const KoopmanMpcParams& params, std::shared_ptr<const koo
                               << " inputs; the plant's " << joints_ << " joints need " << 2 * joints_
                               << " states (q1..q" << joints_ << ", dq1..dq" << joints_ << ") and " << joints_
                               << " inputs (tau1..tau" << joints_ << ")");
-  for (const auto& name : JointStateNames(joints_)) state_index_.push_back(IndexOf(k.state_names(), name, where_, "state", joints_));
-  for (const auto& name : JointInputNames(joints_)) input_index_.push_back(IndexOf(k.input_names(), name, where_, "input", joints_));
+  const std::string model = where_ + ".model";
+  for (const auto& name : JointStateNames(joints_)) {
+    state_index_.push_back(internal::ModelIndexOf(k.state_names(), name, model, "state", "koopman_mpc", joints_));
+  }
+  for (const auto& name : JointInputNames(joints_)) {
+    input_index_.push_back(internal::ModelIndexOf(k.input_names(), name, model, "input", "koopman_mpc", joints_));
+  }
   KOOPCTL_THROW_UNLESS(k.feature_dim() == k.input_dim(),
                        where_ << ".model: the Koopman model has input_product terms (" << k.feature_dim()
                               << " input features for " << k.input_dim()
