@@ -116,12 +116,12 @@ KoopmanMpc::KoopmanMpc(const KoopmanMpcParams& params, std::shared_ptr<const koo
                               << " inputs; the plant's " << joints_ << " joints need " << 2 * joints_
                               << " states (q1..q" << joints_ << ", dq1..dq" << joints_ << ") and " << joints_
                               << " inputs (tau1..tau" << joints_ << ")");
-  const std::string model = where_ + ".model";
+  const std::string model_key = where_ + ".model";
   for (const auto& name : JointStateNames(joints_)) {
-    state_index_.push_back(internal::ModelIndexOf(k.state_names(), name, model, "state", "koopman_mpc", joints_));
+    state_index_.push_back(internal::ModelIndexOf(k.state_names(), name, model_key, "state", "koopman_mpc", joints_));
   }
   for (const auto& name : JointInputNames(joints_)) {
-    input_index_.push_back(internal::ModelIndexOf(k.input_names(), name, model, "input", "koopman_mpc", joints_));
+    input_index_.push_back(internal::ModelIndexOf(k.input_names(), name, model_key, "input", "koopman_mpc", joints_));
   }
   KOOPCTL_THROW_UNLESS(k.feature_dim() == k.input_dim(),
                        where_ << ".model: the Koopman model has input_product terms (" << k.feature_dim()
