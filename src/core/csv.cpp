@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <optional>
 #include <set>
 
 #include "koopctl/core/config.hpp"
@@ -177,49 +178,57 @@ void ParseChunk(const Body& body, long* lines, Chunk* chunk) {
   }
 }
 
-CsvTable ParseCsvText(std::string_view text, std::string source) {
+// The header: the first line that is not blank or a `#` comment; none if the text has no such
+// line. Sets `pos` to the next line's start and `line_no` to the header's line.
+std::optional<CsvTable> ParseHeader(std::string_view text, std::string source, size_t* pos, long* line_no) {
   CsvTable table;
   table.source = std::move(source);
-  // A UTF-8 byte-order mark (spreadsheet exports write one) is not part of the first name.
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
-  long line_no = 0;
-  size_t pos = 0;
   bool have_header = false;
-  while (!have_header && pos < text.size()) {
-    ++line_no;
-    const size_t nl = LineEnd(text, pos);
-    const std::string_view view = Trim(text.substr(pos, nl - pos));
-    pos = nl + 1;
+  while (!have_header && *pos < text.size()) {
+    ++*line_no;
+    const size_t nl = LineEnd(text, *pos);
+    const std::string_view view = Trim(text.substr(*pos, nl - *pos));
+    *pos = nl + 1;
     if (view.empty() || view.front() == '#') continue;
     std::set<std::string> seen;
     for (auto cell : Split(view)) {
       const std::string name(Trim(cell));
-      KOOPCTL_THROW_UNLESS(!name.empty(), table.source << ": line " << line_no
+      KOOPCTL_THROW_UNLESS(!name.empty(), table.source << ": line " << *line_no
                                                        << ": empty column name in the header");
-      KOOPCTL_THROW_UNLESS(seen.insert(name).second, table.source << ": line " << line_no
+      KOOPCTL_THROW_UNLESS(seen.insert(name).second, table.source << ": line " << *line_no
                                                                   << ": duplicate column \""
                                                                   << Echo(name) << "\"");
       table.header.push_back(name);
     }
     have_header = true;
   }
-  KOOPCTL_THROW_UNLESS(have_header, table.source << ": no header row");
-  // Chunks of whole lines. A first pass counts each chunk's lines (in parallel), so that every
-  // chunk knows its first line's number and where its rows go.
+  if (!have_header) return std::nullopt;
+  return table;
+}
+
+// The rows of `text` (whole lines of the body) into a table named like `head`; `line_no` is the
+// file line before the text, and is advanced past it. The text is cut at line ends into chunks of
+// about kChunkBytes. A first pass counts each chunk's lines (in parallel), so that every chunk
+// knows its first line's number and where its rows go; a second parses them.
+CsvTable ParseRows(std::string_view text, const CsvTable& head, long* line_no) {
   std::vector<Chunk> chunks;
-  for (size_t begin = std::min(pos, text.size()); begin < text.size();) {
+  for (size_t begin = 0; begin < text.size();) {
     const size_t end = begin + kChunkBytes >= text.size() ? text.size()
                                                           : std::min(text.size(), LineEnd(text, begin + kChunkBytes) + 1);
-    chunks.push_back(Chunk{begin, end});
+    Chunk chunk;
+    chunk.begin = begin, chunk.end = end;
+    chunks.push_back(chunk);
     begin = end;
   }
   tbb::parallel_for(size_t{0}, chunks.size(), [&](size_t i) { chunks[i].lines = Newlines(text, chunks[i]); });
   size_t places = 0;
   for (auto& chunk : chunks) {
-    chunk.first_line = line_no + 1, chunk.first_row = places;
-    line_no += chunk.lines, places += static_cast<size_t>(chunk.lines);
+    chunk.first_line = *line_no + 1, chunk.first_row = places;
+    *line_no += chunk.lines, places += static_cast<size_t>(chunk.lines);
   }
   places += chunks.empty() || text.back() == '\n' ? 0 : 1;  // a last line without a newline
+  CsvTable table;
+  table.source = head.source, table.header = head.header;
   table.columns.resize(table.header.size());
   for (auto& column : table.columns) Allocate(&column, places);
   Allocate(&table.lines, places);
@@ -240,9 +249,22 @@ CsvTable ParseCsvText(std::string_view text, std::string source) {
     }
     rows += chunk.rows;
   }
-  KOOPCTL_THROW_UNLESS(rows > 0, table.source << ": no data rows after the header");
   for (auto& column : table.columns) column.resize(rows);
   table.lines.resize(rows);
+  return table;
+}
+
+// A UTF-8 byte-order mark (spreadsheet exports write one) is not part of the first name.
+std::string_view WithoutBom(std::string_view text) { return text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text; }
+
+CsvTable ParseCsvText(std::string_view text, std::string source) {
+  text = WithoutBom(text);
+  long line_no = 0;
+  size_t pos = 0;
+  const std::optional<CsvTable> head = ParseHeader(text, source, &pos, &line_no);
+  KOOPCTL_THROW_UNLESS(head, source << ": no header row");
+  CsvTable table = ParseRows(text.substr(std::min(pos, text.size())), *head, &line_no);
+  KOOPCTL_THROW_UNLESS(table.rows() > 0, table.source << ": no data rows after the header");
   return table;
 }
 
@@ -251,6 +273,40 @@ CsvTable ParseCsvText(std::string_view text, std::string source) {
 CsvTable ReadCsv(const std::filesystem::path& path) {
   const InputFileMap file(path);
   return ParseCsvText(file.text(), path.string());
+}
+
+void ReadCsvWindows(const std::filesystem::path& path, size_t window_bytes, const std::function<void(CsvTable&)>& each) {
+  if (InputFileSize(path) <= window_bytes) {
+    CsvTable table = ReadCsv(path);
+    each(table);
+    return;
+  }
+  // Read, not mapped: the process holds one window of text, whatever the file's size. Each
+  // window is cut after its last whole line; the rest starts the next one.
+  InputFileStream in(path);
+  std::string text;
+  std::optional<CsvTable> head;
+  long line_no = 0, rows = 0;
+  for (bool end = false; !end;) {
+    end = in.ReadMore(&text, window_bytes) == 0;
+    const size_t cut = end ? text.size() : text.rfind('\n') + 1;  // npos + 1 == 0: a line longer than a window
+    if (cut == 0 && !end) continue;
+    std::string_view piece(text.data(), cut);
+    if (!head) {  // the header is looked for in the whole lines read so far
+      piece = WithoutBom(piece);
+      size_t pos = 0;
+      line_no = 0;
+      head = ParseHeader(piece, path.string(), &pos, &line_no);
+      KOOPCTL_THROW_UNLESS(head || !end, path.string() << ": no header row");
+      if (!head) continue;
+      piece.remove_prefix(std::min(pos, piece.size()));
+    }
+    CsvTable table = ParseRows(piece, *head, &line_no);
+    rows += table.rows();
+    if (table.rows() > 0) each(table);
+    text.erase(0, cut);
+  }
+  KOOPCTL_THROW_UNLESS(rows > 0, path.string() << ": no data rows after the header");
 }
 
 CsvTable ParseCsv(const std::string& text, std::string source) { return ParseCsvText(text, std::move(source)); }

@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <utility>
 
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/resources.hpp"
@@ -47,6 +48,7 @@ class RegularFile {
 
   std::uintmax_t size() const { return size_; }
   int fd() const { return fd_; }
+  int Release() { return std::exchange(fd_, -1); }
 
   std::string ReadAll() const {
     CheckMemory(static_cast<double>(size_), path_.string(), "reading the file");
@@ -90,6 +92,25 @@ InputFileMap::InputFileMap(const std::filesystem::path& path) {
 
 InputFileMap::~InputFileMap() {
   if (map_) ::munmap(map_, map_size_);
+}
+
+InputFileStream::InputFileStream(const std::filesystem::path& path) : path_(path), fd_(RegularFile(path).Release()) {}
+
+InputFileStream::~InputFileStream() { ::close(fd_); }
+
+size_t InputFileStream::ReadMore(std::string* out, size_t n) {
+  const size_t start = out->size();
+  out->resize(start + n);
+  size_t done = 0;
+  while (done < n) {
+    const ssize_t got = ::read(fd_, out->data() + start + done, n - done);
+    if (got < 0 && errno == EINTR) continue;
+    KOOPCTL_THROW_UNLESS(got >= 0, path_.string() << ": cannot read the file: " << std::strerror(errno));
+    if (got == 0) break;
+    done += static_cast<size_t>(got);
+  }
+  out->resize(start + done);
+  return done;
 }
 
 std::uintmax_t InputFileSize(const std::filesystem::path& path) { return RegularFile(path).size(); }

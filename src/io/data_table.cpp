@@ -337,10 +337,12 @@ CsvTable ReadMatTable(const std::filesystem::path& path) {
   return table;
 }
 
-CsvTable ReadDataTable(const std::filesystem::path& path) {
+bool IsMatFile(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext == ".mat" ? ReadMatTable(path) : ReadCsv(path);
+  return ext == ".mat";
 }
+
+CsvTable ReadDataTable(const std::filesystem::path& path) { return IsMatFile(path) ? ReadMatTable(path) : ReadCsv(path); }
 
 }  // namespace koopctl::io

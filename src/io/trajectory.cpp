@@ -109,55 +109,121 @@ struct RawEpisode {
   MatrixX x, u;
 };
 
-std::vector<RawEpisode> ReadEpisodes(const TableView& table, const std::vector<std::string>& state_names,
-                                     const std::vector<std::string>& input_names) {
-  const ColumnView& t = table.columns[table.Column("t")];
-  std::vector<const ColumnView*> state_cols, input_cols;
-  for (const auto& name : state_names) state_cols.push_back(&table.columns[table.Column(name)]);
-  for (const auto& name : input_names) input_cols.push_back(&table.columns[table.Column(name)]);
-  const ColumnView* episode = table.HasColumn("episode") ? &table.columns[table.Column("episode")] : nullptr;
-  // Episodes are the runs of equal `episode` values (the whole file without that column).
-  std::vector<long> starts{0};
-  for (long r = 0; episode && r < table.rows(); ++r) {
-    const double id = (*episode)[r];
-    KOOPCTL_THROW_UNLESS(std::floor(id) == id, table.source << ": line " << table.Line(r)
-                                                            << ", column episode: expected an integer, got "
-                                                            << FormatDouble(id));
-    if (r > 0 && id != (*episode)[r - 1]) starts.push_back(r);
+// One file's episodes, read from its rows window by window in file order (a whole table is one
+// window). Episodes are the runs of equal `episode` values (the whole file without that column).
+// Scan takes every window first: episode ids, stamps and file lines. Fill then takes every window
+// again for the states and inputs, which go straight to their episodes' matrices, sized by the
+// scan. Finish checks the stamps, which needs the file's printed resolution. A file held whole is
+// scanned and filled from the same table; a large file is read twice rather than held twice.
+class FileEpisodes {
+ public:
+  FileEpisodes(const std::vector<std::string>& state_names, const std::vector<std::string>& input_names)
+      : state_names_(state_names), input_names_(input_names) {}
+
+  void Scan(const TableView& table) {
+    const ColumnView& t = table.columns[table.Column("t")];
+    for (const auto& name : state_names_) table.Column(name);  // a missing column is named at once
+    for (const auto& name : input_names_) table.Column(name);
+    const ColumnView* episode = table.HasColumn("episode") ? &table.columns[table.Column("episode")] : nullptr;
+    const StampDigits digits = DigitsOf(t);
+    digits_.significant = std::max(digits_.significant, digits.significant);
+    digits_.decimals = std::max(digits_.decimals, digits.decimals);
+    for (long r = 0; r < table.rows(); ++r) {
+      const double id = episode ? (*episode)[r] : 0;
+      KOOPCTL_THROW_UNLESS(std::floor(id) == id, table.source << ": line " << table.Line(r)
+                                                              << ", column episode: expected an integer, got "
+                                                              << FormatDouble(id));
+      if (episodes_.empty() || id != last_id_) {
+        episodes_.emplace_back();
+        episodes_.back().source = table.source;
+      }
+      last_id_ = id;
+      episodes_.back().t.push_back(t[r]);
+      episodes_.back().lines.push_back(table.Line(r));
+    }
   }
-  starts.push_back(table.rows());
-  const StampDigits digits = DigitsOf(t);
-  std::vector<RawEpisode> out;
-  for (size_t e = 0; e + 1 < starts.size(); ++e) {
-    const long begin = starts[e], end = starts[e + 1];
-    // Stamps printed more coarsely than the step repeat (128 Hz at 100 s with %.5g: 0.01 s); an
-    // equal stamp is rounding then, and the grid check below still holds each to its place.
-    const double mean_step = end - begin > 1 ? (t[end - 1] - t[begin]) / static_cast<double>(end - begin - 1) : 0;
-    auto repeats = [&](long r) { return mean_step > 0 && t[r] == t[r - 1] && digits.Resolution(t[r]) >= mean_step; };
-    RawEpisode ep;
-    ep.source = table.source;
-    ep.digits = digits;
-    ep.x.resize(end - begin, static_cast<long>(state_cols.size()));
-    ep.u.resize(end - begin, static_cast<long>(input_cols.size()));
-    ep.t.reserve(static_cast<size_t>(end - begin));
-    ep.lines.reserve(static_cast<size_t>(end - begin));
-    for (long r = begin; r < end; ++r) {
-      KOOPCTL_THROW_UNLESS(r == begin || t[r] > t[r - 1] || repeats(r), table.source << ": line " << table.Line(r) << ", column t: time "
-                                                                       << FormatDouble(t[r]) << " does not increase (previous "
-                                                                       << FormatDouble(t[r - 1]) << ")");
-      ep.t.push_back(t[r]);
-      ep.lines.push_back(table.Line(r));
+
+  void Fill(const TableView& table) {
+    if (filled_ == 0) {
+      for (auto& e : episodes_) {
+        const long n = static_cast<long>(e.t.size());
+        e.x.resize(n, static_cast<long>(state_names_.size()));
+        e.u.resize(n, static_cast<long>(input_names_.size()));
+      }
     }
-    // Column by column: the matrices are column-major.
-    for (size_t c = 0; c < state_cols.size(); ++c) {
-      for (long r = begin; r < end; ++r) ep.x(r - begin, static_cast<long>(c)) = (*state_cols[c])[r];
+    // The window's rows episode by episode, column by column (the matrices are column-major).
+    for (long r = 0; r < table.rows();) {
+      RawEpisode& e = episodes_[next_];
+      const long rows = std::min(table.rows() - r, static_cast<long>(e.t.size()) - offset_);
+      auto copy = [&](const std::vector<std::string>& names, MatrixX* to) {
+        for (size_t c = 0; c < names.size(); ++c) {
+          const ColumnView& from = table.columns[table.Column(names[c])];
+          double* out = to->col(static_cast<long>(c)).data() + offset_;
+          for (long k = 0; k < rows; ++k) out[k] = from[r + k];
+        }
+      };
+      copy(state_names_, &e.x);
+      copy(input_names_, &e.u);
+      r += rows, offset_ += rows, filled_ += rows;
+      if (offset_ == static_cast<long>(e.t.size())) ++next_, offset_ = 0;
     }
-    for (size_t c = 0; c < input_cols.size(); ++c) {
-      for (long r = begin; r < end; ++r) ep.u(r - begin, static_cast<long>(c)) = (*input_cols[c])[r];
-    }
-    out.push_back(std::move(ep));
   }
-  return out;
+
+  // Within an episode time must increase. Stamps printed more coarsely than the step repeat (128 Hz
+  // at 100 s with %.5g: 0.01 s); an equal stamp is rounding then, and the grid check still holds
+  // each to its place.
+  std::vector<RawEpisode> Finish() {
+    for (auto& e : episodes_) {
+      e.digits = digits_;
+      const auto& t = e.t;
+      const size_t n = t.size();
+      const double mean_step = n > 1 ? (t.back() - t.front()) / static_cast<double>(n - 1) : 0;
+      for (size_t k = 1; k < n; ++k) {
+        const bool repeats = mean_step > 0 && t[k] == t[k - 1] && digits_.Resolution(t[k]) >= mean_step;
+        KOOPCTL_THROW_UNLESS(t[k] > t[k - 1] || repeats, e.source << ": line " << e.lines[k] << ", column t: time "
+                                                                  << FormatDouble(t[k]) << " does not increase (previous "
+                                                                  << FormatDouble(t[k - 1]) << ")");
+      }
+    }
+    return std::move(episodes_);
+  }
+
+ private:
+  const std::vector<std::string>& state_names_;
+  const std::vector<std::string>& input_names_;
+  StampDigits digits_;
+  std::vector<RawEpisode> episodes_;
+  double last_id_ = 0;
+  size_t next_ = 0;   // the episode Fill writes next
+  long offset_ = 0;   // its next row
+  long filled_ = 0;
+};
+
+std::vector<RawEpisode> EpisodesOf(const TableView& table, const std::vector<std::string>& state_names,
+                                   const std::vector<std::string>& input_names) {
+  FileEpisodes episodes(state_names, input_names);
+  episodes.Scan(table);
+  episodes.Fill(table);
+  return episodes.Finish();
+}
+
+std::vector<RawEpisode> ReadEpisodes(const std::filesystem::path& file, const std::vector<std::string>& state_names,
+                                     const std::vector<std::string>& input_names, size_t window_bytes) {
+  if (IsMatFile(file)) return EpisodesOf(TableView::Of(ReadMatTable(file)), state_names, input_names);
+  FileEpisodes episodes(state_names, input_names);
+  CsvTable first;  // the only window of a small file: filled from as it is
+  int windows = 0;
+  ReadCsvWindows(file, window_bytes, [&](CsvTable& window) {
+    episodes.Scan(TableView::Of(window));
+    if (++windows == 1) first = std::move(window);
+  });
+  if (windows == 1) {
+    episodes.Fill(TableView::Of(first));
+  } else {
+    first = CsvTable{};
+    ReadCsvWindows(file, window_bytes, [&](CsvTable& window) { episodes.Fill(TableView::Of(window)); });
+  }
+  return episodes.Finish();
 }
 
 // The uniform grid that fits the stamps best (least squares): one step dt for all episodes, and
@@ -226,82 +292,14 @@ void ResampleLinear(const RawEpisode& ep, double dt, MatrixX* x, MatrixX* u) {
   }
 }
 
-}  // namespace
-
-koopman::Trajectories ReadTrajectories(const std::vector<std::filesystem::path>& files,
-                                       const std::vector<std::string>& state_names,
-                                       const std::vector<std::string>& input_names, const koopman::TimeOptions& time) {
-  KOOPCTL_THROW_UNLESS(!files.empty(), "identify: expected at least one data file");
-  // CSV files are read in parallel (each also in parallel chunks); MATLAB files one at a time
-  // (HDF5 is not thread-safe). The first error in the order of the files is the one thrown.
-  std::vector<CsvTable> tables(files.size());
-  std::vector<std::exception_ptr> errors(files.size());
-  auto read = [&](size_t i) {
-    try {
-      tables[i] = ReadDataTable(files[i]);
-    } catch (...) {
-      errors[i] = std::current_exception();
-    }
-  };
-  auto is_mat = [&](size_t i) {
-    std::string ext = files[i].extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    return ext == ".mat";
-  };
-  tbb::parallel_for(size_t{0}, files.size(), [&](size_t i) {
-    if (!is_mat(i)) read(i);
-  });
-  for (size_t i = 0; i < files.size(); ++i) {
-    if (is_mat(i)) read(i);
-  }
-  for (const auto& error : errors) {
-    if (error) std::rethrow_exception(error);
-  }
-  return TrajectoriesFromTables(tables, state_names, input_names, time);
-}
-
-TableView TableView::Of(const CsvTable& table) {
-  TableView view;
-  view.source = table.source;
-  view.header = table.header;
-  for (const auto& column : table.columns) view.columns.push_back({column.data(), static_cast<long>(column.size())});
-  view.lines = &table.lines;
-  return view;
-}
-
-int TableView::Column(const std::string& name) const {
-  for (size_t c = 0; c < header.size(); ++c) {
-    if (header[c] == name) return static_cast<int>(c);
-  }
-  const std::string near = NearestWord(name, header);
-  KOOPCTL_THROW(source << ": missing column \"" << Echo(name) << "\""
-                       << (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
-}
-
-bool TableView::HasColumn(const std::string& name) const {
-  return std::find(header.begin(), header.end(), name) != header.end();
-}
-
-koopman::Trajectories TrajectoriesFromTables(const std::vector<CsvTable>& tables,
-                                             const std::vector<std::string>& state_names,
-                                             const std::vector<std::string>& input_names,
-                                             const koopman::TimeOptions& time) {
-  std::vector<TableView> views;
-  for (const auto& table : tables) views.push_back(TableView::Of(table));
-  return TrajectoriesFromViews(views, state_names, input_names, time);
-}
-
-koopman::Trajectories TrajectoriesFromViews(const std::vector<TableView>& tables,
-                                            const std::vector<std::string>& state_names,
-                                            const std::vector<std::string>& input_names,
-                                            const koopman::TimeOptions& time) {
-  KOOPCTL_THROW_UNLESS(!tables.empty(), "identify: expected at least one data table");
+// Every table's episodes, in order, as one data set: the sample time, the grid check, resampling.
+koopman::Trajectories Assemble(std::vector<std::vector<RawEpisode>> per_table, const std::vector<std::string>& state_names,
+                               const std::vector<std::string>& input_names, const koopman::TimeOptions& time) {
   koopman::Trajectories out;
   out.state_names = state_names;
   out.input_names = input_names;
   std::vector<RawEpisode> episodes;
-  for (const auto& table : tables) {
-    auto more = ReadEpisodes(table, state_names, input_names);
+  for (auto& more : per_table) {
     if (!more.empty()) out.source += (out.source.empty() ? "" : ", ") + more.front().source;
     for (auto& e : more) episodes.push_back(std::move(e));
   }
@@ -367,6 +365,77 @@ koopman::Trajectories TrajectoriesFromViews(const std::vector<TableView>& tables
                             {"inferred_from", "the digits of each stamp's shortest decimal, per file"}};
   out.Validate();
   return out;
+}
+
+}  // namespace
+
+koopman::Trajectories ReadTrajectories(const std::vector<std::filesystem::path>& files,
+                                       const std::vector<std::string>& state_names,
+                                       const std::vector<std::string>& input_names, const koopman::TimeOptions& time,
+                                       size_t window_bytes) {
+  KOOPCTL_THROW_UNLESS(!files.empty(), "identify: expected at least one data file");
+  // CSV files are read in parallel (each also in parallel chunks); MATLAB files one at a time
+  // (HDF5 is not thread-safe). The first error in the order of the files is the one thrown.
+  std::vector<std::vector<RawEpisode>> episodes(files.size());
+  std::vector<std::exception_ptr> errors(files.size());
+  auto read = [&](size_t i) {
+    try {
+      episodes[i] = ReadEpisodes(files[i], state_names, input_names, window_bytes);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  tbb::parallel_for(size_t{0}, files.size(), [&](size_t i) {
+    if (!IsMatFile(files[i])) read(i);
+  });
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (IsMatFile(files[i])) read(i);
+  }
+  for (const auto& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  return Assemble(std::move(episodes), state_names, input_names, time);
+}
+
+TableView TableView::Of(const CsvTable& table) {
+  TableView view;
+  view.source = table.source;
+  view.header = table.header;
+  for (const auto& column : table.columns) view.columns.push_back({column.data(), static_cast<long>(column.size())});
+  view.lines = &table.lines;
+  return view;
+}
+
+int TableView::Column(const std::string& name) const {
+  for (size_t c = 0; c < header.size(); ++c) {
+    if (header[c] == name) return static_cast<int>(c);
+  }
+  const std::string near = NearestWord(name, header);
+  KOOPCTL_THROW(source << ": missing column \"" << Echo(name) << "\""
+                       << (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
+}
+
+bool TableView::HasColumn(const std::string& name) const {
+  return std::find(header.begin(), header.end(), name) != header.end();
+}
+
+koopman::Trajectories TrajectoriesFromTables(const std::vector<CsvTable>& tables,
+                                             const std::vector<std::string>& state_names,
+                                             const std::vector<std::string>& input_names,
+                                             const koopman::TimeOptions& time) {
+  std::vector<TableView> views;
+  for (const auto& table : tables) views.push_back(TableView::Of(table));
+  return TrajectoriesFromViews(views, state_names, input_names, time);
+}
+
+koopman::Trajectories TrajectoriesFromViews(const std::vector<TableView>& tables,
+                                            const std::vector<std::string>& state_names,
+                                            const std::vector<std::string>& input_names,
+                                            const koopman::TimeOptions& time) {
+  KOOPCTL_THROW_UNLESS(!tables.empty(), "identify: expected at least one data table");
+  std::vector<std::vector<RawEpisode>> episodes;
+  for (const auto& table : tables) episodes.push_back(EpisodesOf(table, state_names, input_names));
+  return Assemble(std::move(episodes), state_names, input_names, time);
 }
 
 }  // namespace koopctl::io

@@ -5,6 +5,7 @@
 // number, got \"abc\"").
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,14 @@ struct CsvTable {
 /// Throws InputError on a missing file, an empty table, duplicate or empty column names, ragged
 /// rows, or cells that are not finite numbers.
 CsvTable ReadCsv(const std::filesystem::path& path);
+/// Reads a CSV file as ReadCsv does, in windows of consecutive rows: `each` gets, in file order,
+/// each window's table (header, source and file lines as ReadCsv gives them; windows without rows
+/// are skipped), parsed from about `window_bytes` of the text. A file of at most `window_bytes` is
+/// one window. A large file's text is handed back to the system as it is parsed
+/// (core/input_file.hpp), so reading it costs one window, not the file. The checks and messages are
+/// ReadCsv's, the first error in file order; an empty table is refused once the file is read.
+void ReadCsvWindows(const std::filesystem::path& path, size_t window_bytes,
+                    const std::function<void(CsvTable&)>& each);
 /// As ReadCsv, on CSV text already in memory; `source` names it in messages.
 CsvTable ParseCsv(const std::string& text, std::string source);
 

@@ -38,6 +38,21 @@ class InputFileMap {
   std::string_view text_;
 };
 
+/// A regular file read front to back in pieces, checked as RequireRegularFile checks it.
+class InputFileStream {
+ public:
+  explicit InputFileStream(const std::filesystem::path& path);
+  ~InputFileStream();
+  InputFileStream(const InputFileStream&) = delete;
+  InputFileStream& operator=(const InputFileStream&) = delete;
+  /// Appends up to `n` more bytes of the file to `out`; returns how many (0: the end of the file).
+  size_t ReadMore(std::string* out, size_t n);
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+};
+
 /// Size in bytes of a regular file (checked as RequireRegularFile does).
 std::uintmax_t InputFileSize(const std::filesystem::path& path);
 

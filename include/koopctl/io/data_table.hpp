@@ -19,7 +19,10 @@
 
 namespace koopctl::io {
 
-/// Reads a CSV or a MATLAB file (chosen by the extension, `.mat` case-insensitively).
+/// Whether a data file is read as MATLAB: its extension is `.mat`, case-insensitively.
+bool IsMatFile(const std::filesystem::path& path);
+
+/// Reads a CSV or a MATLAB file (chosen by IsMatFile).
 CsvTable ReadDataTable(const std::filesystem::path& path);
 
 /// Reads a MATLAB file in one of the layouts above. Throws InputError naming the file and the

@@ -44,10 +44,16 @@ class TrajectoryRecorder {
 /// The printed resolution is inferred per file from the digits of the stamps' shortest decimals
 /// (StampDigits in trajectory.cpp); fit.time records it. Errors name the file, line and column; a
 /// stamp off the grid names its row, its time, the grid's dt and the deviation.
+///
+/// Memory: a CSV file larger than `window_bytes` is read twice, a window of text at a time (core/csv.hpp):
+/// first the episodes, stamps and lines, then the states and inputs straight into their episodes. It
+/// costs the episodes' matrices, stamps and file lines (56 bytes a sample for 4 states and 2 inputs)
+/// and one window, not a table of the file beside them.
+inline constexpr size_t kReadWindowBytes = size_t{64} << 20;
 koopman::Trajectories ReadTrajectories(const std::vector<std::filesystem::path>& files,
                                        const std::vector<std::string>& state_names,
                                        const std::vector<std::string>& input_names,
-                                       const koopman::TimeOptions& time = {});
+                                       const koopman::TimeOptions& time = {}, size_t window_bytes = kReadWindowBytes);
 /// As ReadTrajectories, on tables already read (or built in memory, as the Python module does).
 koopman::Trajectories TrajectoriesFromTables(const std::vector<CsvTable>& tables,
                                              const std::vector<std::string>& state_names,

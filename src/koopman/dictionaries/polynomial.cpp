@@ -166,11 +166,16 @@ std::unique_ptr<Dictionary> Build(const HermiteSpec& spec, const DictionaryConte
     mean = Eigen::Map<const VectorX>(spec.mean->data(), static_cast<Eigen::Index>(spec.mean->size()));
     std = Eigen::Map<const VectorX>(spec.stddev->data(), static_cast<Eigen::Index>(spec.stddev->size()));
   } else {
-    const MatrixX all = StackedData(context, context.where, "mean/std");
-    mean = all.colwise().mean().transpose();
-    std = ((all.rowwise() - mean.transpose()).colwise().squaredNorm() / static_cast<double>(all.rows()))
-              .cwiseSqrt()
-              .transpose();
+    // Two passes over the episodes where they are: a stacked copy would cost as much as the data.
+    KOOPCTL_THROW_UNLESS(context.data != nullptr && !context.data->empty(),
+                         context.where << ": mean/std missing and no data to fit it from");
+    double rows = 0;
+    mean = VectorX::Zero(n), std = VectorX::Zero(n);
+    for (const auto& e : *context.data) mean += e.colwise().sum().transpose(), rows += static_cast<double>(e.rows());
+    KOOPCTL_THROW_UNLESS(rows > 0, context.where << ": no samples to fit mean/std from");
+    mean /= rows;
+    for (const auto& e : *context.data) std += (e.rowwise() - mean.transpose()).colwise().squaredNorm().transpose();
+    std = (std / rows).cwiseSqrt();
     // A constant state would divide by zero; its Hermite terms are then constants of ξ = x - mean.
     for (long i = 0; i < n; ++i)
       if (!(std[i] > 0)) std[i] = 1.0;
