@@ -51,6 +51,16 @@ find_package(ZLIB REQUIRED)
 # ALGLIB (libalglib-dev): the QP solver of koopman_mpc (minqp). Its CMake config sets variables,
 # no imported target, so the library is linked by path.
 find_package(ALGLIB REQUIRED)
+# MPI (optional): distributed sweeps under mpirun or srun (core/dist.hpp). On when an MPI with C++
+# support is found; -DKOOPCTL_MPI=OFF builds the one-process fallback (the sanitizer build does:
+# OpenMPI is not leak-clean under LeakSanitizer). Either way there is one library.
+if(NOT DEFINED KOOPCTL_MPI OR KOOPCTL_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+option(KOOPCTL_MPI "Build with MPI (distributed sweep; off: one process)" ${MPI_CXX_FOUND})
+if(KOOPCTL_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "KOOPCTL_MPI is ON but no MPI was found (libopenmpi-dev)")
+endif()
 
 # Warnings live on an interface target so that every koopctl target gets the same set.
 add_library(koopctl_warnings INTERFACE)
@@ -72,6 +82,10 @@ target_link_libraries(koopctl
   PRIVATE Ceres::ceres NLopt::nlopt TBB::tbb PkgConfig::MATIO PkgConfig::KDL PkgConfig::URDFDOM ZLIB::ZLIB ${ALGLIB_LIB}
           $<BUILD_INTERFACE:koopctl_warnings>)
 target_include_directories(koopctl SYSTEM PRIVATE ${ALGLIB_INCLUDE_DIRS})
+if(KOOPCTL_MPI)
+  # Linked only: MPI's headers are seen by src/core/dist_mpi.cpp alone (src/core/sources.cmake).
+  target_link_libraries(koopctl PRIVATE $<LINK_ONLY:MPI::MPI_CXX>)
+endif()
 set(KOOPCTL_MODULES core model fractional koopman control sim report io tune app)
 foreach(module IN LISTS KOOPCTL_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/sources.cmake)

@@ -9,6 +9,7 @@ packages=(
   libmatio-dev zlib1g-dev pkg-config
   liborocos-kdl-dev liburdfdom-dev
   libalglib-dev
+  libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-sklearn
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox

@@ -28,9 +28,11 @@ stage "release ctest" ctest --test-dir build --output-on-failure -j "$jobs"
 # there but the two whole reproductions (below); libFuzzer's coverage is only where input is read
 # (cmake/fuzz_coverage_allowlist.txt).
 # CMAKE_CXX_COMPILER_LAUNCHER (e.g. ccache) passes through for local runs; CI has none.
+# MPI off (the one-process fallback of core/dist.hpp): OpenMPI's own allocations are not
+# leak-clean under LeakSanitizer; the MPI tests run in the Release stage above.
 stage "sanitizer configure" env CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_UNITY_BUILD=ON "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" \
-  -DKOOPCTL_SANITIZE=ON -DKOOPCTL_BUILD_FUZZERS=ON -DKOOPCTL_BUILD_PYTHON=OFF \
+  -DKOOPCTL_MPI=OFF -DKOOPCTL_SANITIZE=ON -DKOOPCTL_BUILD_FUZZERS=ON -DKOOPCTL_BUILD_PYTHON=OFF \
   -DKOOPCTL_TEST_PACKAGE=OFF -DKOOPCTL_BUILD_BENCHMARKS=OFF \
   -DCMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-}"
 stage "sanitizer build" cmake --build build-asan -j "$jobs"

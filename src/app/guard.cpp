@@ -94,4 +94,18 @@ void GuardTune(const TuneArgs& args) {
   io::GuardOutputs(inputs, {args.out});
 }
 
+void GuardSweep(const Json& problem, const fs::path& path, const fs::path& out) {
+  std::vector<fs::path> inputs = io::ProblemFiles(problem, path);
+  if (problem.contains("scenarios")) {
+    const Json& scenarios = problem["scenarios"];
+    const Json& list = scenarios.is_object() && scenarios.contains("list") ? scenarios["list"] : scenarios;
+    if (list.is_array()) {
+      for (const auto& s : list) {
+        if (s.is_object() && s.contains("set")) AddFilesUnder(problem, s["set"], path, &inputs);
+      }
+    }
+  }
+  io::GuardOutputs(inputs, {out});
+}
+
 }  // namespace koopctl::app::internal

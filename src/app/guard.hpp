@@ -16,4 +16,8 @@ void GuardSimulate(const SimulateArgs& args);
 /// `tune`: the folder against the problem's files under every override the run applies.
 void GuardTune(const TuneArgs& args);
 
+/// `sweep`: the folder against the problem's files (as overridden, and under each listed
+/// scenario's `set`).
+void GuardSweep(const Json& problem, const std::filesystem::path& path, const std::filesystem::path& out);
+
 }  // namespace koopctl::app::internal

@@ -371,6 +371,31 @@ Json RenderFigures(const fs::path& requested, const std::vector<GnuplotFigure>& 
   return summary;
 }
 
+Json StageFigures(const fs::path& requested, const std::vector<GnuplotFigure>& figures,
+                  const std::vector<std::pair<std::string, std::string>>& data, io::OutputSet& outputs) {
+  const fs::path out = OutputFolder(requested);
+  ScratchFolder scratch(out);
+  for (const auto& [name, content] : data) std::ofstream(scratch.path() / name, std::ios::binary) << content;
+  // One gnuplot for every figure (a sweep has a dozen): each script sets its own terminal and
+  // output, and `reset` between them leaves no setting behind.
+  std::string batch;
+  for (const GnuplotFigure& f : figures) {
+    std::ofstream(scratch.path() / (f.name + ".gp"), std::ios::binary) << f.script;
+    batch += "reset\nload " + GnuplotQuote(f.name + ".gp") + "\n";
+  }
+  const std::string driver = "figures.koopctl-batch.gp";
+  std::ofstream(scratch.path() / driver, std::ios::binary) << batch;
+  report::RenderScript(scratch.path(), driver, {"set loadpath " + GnuplotQuote(out.string())});
+  Json summary = {{"figures", Json::array()}};
+  for (const GnuplotFigure& f : figures) {
+    const std::string gp = f.name + ".gp", png = f.name + ".png";
+    outputs.Add(out / gp, f.script);
+    outputs.Add(out / png, ReadBytes(scratch.path() / png));
+    summary["figures"].push_back({{"name", f.name}, {"png", png}, {"script", gp}, {"caption", f.caption}});
+  }
+  return summary;
+}
+
 namespace {
 
 // The figures of a validate report (nrmse against horizon, predicted against true), guarded.

@@ -14,4 +14,5 @@ target_sources(koopctl PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/schema_markdown.cpp
   ${CMAKE_CURRENT_LIST_DIR}/select.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulate.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/tune.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/tune.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/sweep.cpp)

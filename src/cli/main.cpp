@@ -12,10 +12,12 @@
 #include "koopctl/app/reproduce.hpp"
 #include "koopctl/app/schema.hpp"
 #include "koopctl/app/select.hpp"
+#include "koopctl/app/sweep.hpp"
 #include "koopctl/app/plot.hpp"
 #include "koopctl/app/tune.hpp"
 #include "koopctl/koopman/validate.hpp"
 #include "koopctl/core/config.hpp"
+#include "koopctl/core/dist.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/version.hpp"
 
@@ -43,7 +45,10 @@ void PrintWarnings(const koopctl::Json& report) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// Set when a rank fails alone while the others may wait for it (src/cli/main.cpp main()).
+bool failed_alone = false;
+
+int Main(int argc, char** argv) {
   CLI::App app{"koopctl: data-driven control of robot manipulators (PID, FOSMC, Koopman KFOSMC)"};
   app.set_version_flag("--version", koopctl::kVersion);
   app.require_subcommand(1);
@@ -117,6 +122,20 @@ int main(int argc, char** argv) {
   tun->add_option("--set", tune.overrides, "Override a problem key: path=value (value as JSON)");
   tun->add_option("--out", tune.out, "Output folder")->required();
 
+  koopctl::app::SweepArgs sweep;
+  std::string sweep_controllers, sweep_seed;
+  long sweep_scenarios = 0;
+  int sweep_threads = 0;
+  auto* swp = app.add_subcommand("sweep", "Monte Carlo robustness study: controllers x sampled scenarios (MPI-distributed under mpirun)");
+  swp->add_option("problem", sweep.problem, "Problem file (JSON) with a scenarios block")->required();
+  swp->add_option("--controllers", sweep_controllers, "Comma-separated controllers (default: all)");
+  auto* sweep_scenarios_opt = swp->add_option("--scenarios", sweep_scenarios, "Scenarios drawn (replaces scenarios.sample.count)")->check(CLI::Range(1L, 100000L));
+  auto* sweep_seed_opt = swp->add_option("--seed", sweep_seed, "Seed of the draws (replaces scenarios.sample.seed)");
+  auto* sweep_threads_opt = swp->add_option("--threads", sweep_threads, "Worker threads per process (default: the core count; results are identical for every count)")->check(CLI::Range(1, 4096));
+  swp->add_flag("--quiet", sweep.quiet, "No progress on stderr");
+  swp->add_option("--set", sweep.overrides, "Override a problem key: path=value (value as JSON)");
+  swp->add_option("--out", sweep.out, "Output folder")->required();
+
   std::string schema_kind;
   bool schema_markdown = false;
   auto* sch = app.add_subcommand("schema", "Print the JSON Schema (draft 2020-12) of an input kind");
@@ -128,13 +147,30 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (!koopctl::dist::IsRoot()) return e.get_exit_code() == 0 ? 0 : 2;  // rank 0 says it
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     // CLI11 quotes the argument it refuses, whatever its length.
     std::cerr << "koopctl: " << koopctl::BoundMessage(std::string(e.what()) + " (see koopctl --help)") << "\n";
     return 2;
   }
+  // Under mpirun only sweep is distributed; every other verb runs on rank 0 alone.
+  if (!*swp && !koopctl::dist::IsRoot()) return 0;
   try {
-    if (*sim) {
+    if (*swp) {
+      failed_alone = true;  // until the sweep returns: a failure outside its checked regions
+      sweep.controllers = SplitCommas(sweep_controllers);
+      if (*sweep_scenarios_opt) sweep.scenarios = sweep_scenarios;
+      koopctl::dist::Checked([&] {
+        if (*sweep_seed_opt) sweep.seed = koopctl::ParseSeed(sweep_seed, "--seed");
+      });
+      if (*sweep_threads_opt) sweep.threads = sweep_threads;
+      const koopctl::Json summary = koopctl::app::Sweep(sweep);
+      failed_alone = false;
+      if (koopctl::dist::IsRoot()) {
+        std::cout << "koopctl sweep: " << summary["scenario_count"] << " scenarios x " << summary["controllers"].size()
+                  << " controllers -> " << (sweep.out / "summary.json").string() << "\n";
+      }
+    } else if (*sim) {
       simulate.controllers = SplitCommas(controllers);
       PrintWarnings(koopctl::app::Simulate(simulate));
     } else if (*col) {
@@ -165,6 +201,11 @@ int main(int argc, char** argv) {
                 << " evaluations, cost " << result["initial"]["cost"] << " -> " << result["best"]["cost"]
                 << (result["feasible"].get<bool>() ? "" : " (infeasible: no point met the constraints)") << "\n";
     }
+  } catch (const koopctl::dist::Failure& e) {
+    // Every rank holds the same failure; one says it.
+    failed_alone = false;
+    if (koopctl::dist::IsRoot()) std::cerr << e.what() << "\n";
+    return e.status();
   } catch (const koopctl::InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;
@@ -176,4 +217,13 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  const koopctl::dist::Session session(&argc, &argv);
+  const int status = Main(argc, argv);
+  // A rank that fails alone outside a checked region (dist::Checked) ends every rank: the others
+  // may be waiting for it in a collective.
+  if (status != 0 && failed_alone && koopctl::dist::Size() > 1) koopctl::dist::Abort(status);
+  return status;
 }

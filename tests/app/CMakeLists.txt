@@ -11,8 +11,20 @@ koopctl_add_test(app LONG "ReproduceTest.*:KillTest.*"
   ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/robust_cli_test.cpp
 
-  ${CMAKE_CURRENT_SOURCE_DIR}/identify_workflow_test.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/identify_workflow_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.cpp)
 add_dependencies(app_test koopctl_cli)
 if(KOOPCTL_SANITIZE)
   target_compile_definitions(app_test PRIVATE KOOPCTL_SANITIZED=1)
+endif()
+
+# `sweep` under mpiexec (FindMPI's launcher): the same bytes for -np 2 and 3 as for one process,
+# and failures on any rank exit 2 with one line, write nothing and do not hang.
+if(KOOPCTL_MPI)
+  foreach(mode IN ITEMS same fail)
+    add_test(NAME app.mpi.sweep_${mode}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh ${mode} ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG}
+                     $<TARGET_FILE:koopctl_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep_${mode})
+    set_tests_properties(app.mpi.sweep_${mode} PROPERTIES TIMEOUT 300)
+  endforeach()
 endif()

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "koopctl/core/config.hpp"
+#include "koopctl/io/output.hpp"
 
 namespace koopctl::app {
 
@@ -57,6 +58,13 @@ struct GnuplotFigure {
 /// same), then moves every script and PNG into `out` together. Returns the figures as Plot does.
 /// Throws RunError if gnuplot fails (nothing is then written).
 Json RenderFigures(const std::filesystem::path& out, const std::vector<GnuplotFigure>& figures);
+
+/// As RenderFigures, but stages every script and PNG in `outputs` for the caller to commit with
+/// its other files. `data` are files (name, content) the scripts read relative to `out` that are
+/// not written yet: they are placed in the scratch folder for the rendering. All figures are drawn
+/// by one gnuplot process.
+Json StageFigures(const std::filesystem::path& out, const std::vector<GnuplotFigure>& figures,
+                  const std::vector<std::pair<std::string, std::string>>& data, io::OutputSet& outputs);
 
 /// The PNG terminal line every koopctl figure uses (900x500, no enhanced text).
 std::string FigureTerminal();

@@ -1,0 +1,118 @@
+// core/dist.hpp over MPI (OpenMPI, MPICH or any MPI-3 library), on MPI_COMM_WORLD.
+
+// The C API only: the deprecated C++ bindings would come in with <mpi.h> otherwise.
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+
+#include <climits>
+#include <cstdlib>
+
+#include "koopctl/core/dist.hpp"
+#include "koopctl/core/error.hpp"
+
+namespace koopctl::dist {
+namespace {
+
+bool started = false;  // this process called MPI_Init_thread
+int rank = 0, size = 1;
+
+// Launched by an MPI launcher: OpenMPI's mpirun (OMPI_COMM_WORLD_SIZE), a PMIx launcher such as
+// srun --mpi=pmix (PMIX_RANK), or a PMI-1/2 one such as MPICH's hydra or srun --mpi=pmi2
+// (PMI_RANK, PMI_SIZE). A plain `koopctl` is not, and then never starts MPI (an MPI singleton
+// would cost start-up time and may print warnings for nothing).
+bool Launched() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
+    if (std::getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
+int Count(std::size_t n) {
+  KOOPCTL_DEMAND(n <= static_cast<std::size_t>(INT_MAX));
+  return static_cast<int>(n);
+}
+
+}  // namespace
+
+Session::Session(int* argc, char*** argv) {
+  if (!Launched()) return;
+  int provided = 0;
+  // Only the main thread calls MPI (oneTBB's workers never do).
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  started = true;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+}
+
+Session::~Session() {
+  if (!started) return;
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+}
+
+bool Built() { return true; }
+int Rank() { return rank; }
+int Size() { return size; }
+
+void Check(const std::exception_ptr& local) {
+  if (size == 1) {
+    if (local) std::rethrow_exception(local);
+    return;
+  }
+  int mine = local ? rank : size, first = size;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (first == size) return;
+  std::string message;
+  int header[2] = {0, 0};  // status, message length
+  if (rank == first) {
+    message = MessageOf(local);
+    header[0] = StatusOf(local);
+    header[1] = Count(message.size());
+  }
+  MPI_Bcast(header, 2, MPI_INT, first, MPI_COMM_WORLD);
+  message.resize(static_cast<std::size_t>(header[1]));
+  MPI_Bcast(message.data(), header[1], MPI_CHAR, first, MPI_COMM_WORLD);
+  throw Failure(message, header[0], first);
+}
+
+std::vector<double> GatherToRoot(const std::vector<double>& local) {
+  if (size == 1) return local;
+  const int mine = Count(local.size());
+  std::vector<int> counts(rank == 0 ? static_cast<std::size_t>(size) : 0), offsets(counts.size());
+  MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    offsets[r] = Count(total);
+    total += static_cast<std::size_t>(counts[r]);
+  }
+  std::vector<double> all(total);
+  Count(total);
+  MPI_Gatherv(local.data(), mine, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0,
+              MPI_COMM_WORLD);
+  return all;
+}
+
+std::vector<double> SumInRankOrder(const std::vector<double>& values) {
+  if (size == 1) return values;
+  const std::vector<double> all = GatherToRoot(values);
+  std::vector<double> sum(values.size(), 0.0);
+  if (rank == 0) {
+    KOOPCTL_DEMAND(all.size() == values.size() * static_cast<std::size_t>(size));
+    sum.assign(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(values.size()));
+    for (int r = 1; r < size; ++r) {
+      const double* part = all.data() + static_cast<std::size_t>(r) * values.size();
+      for (std::size_t i = 0; i < values.size(); ++i) sum[i] += part[i];
+    }
+  }
+  MPI_Bcast(sum.data(), Count(sum.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  return sum;
+}
+
+void Abort(int status) {
+  if (size > 1) MPI_Abort(MPI_COMM_WORLD, status);
+  std::exit(status);
+}
+
+}  // namespace koopctl::dist
