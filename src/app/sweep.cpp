@@ -180,7 +180,7 @@ void ReadDraws(Study* study) {
 // Inline model recipes run once, on the nominal plant, and are kept by the recipe's location
 // (controllers.NAME.model): every scenario's build then reuses the model.
 struct Models {
-  std::map<std::string, Json> json;
+  std::map<std::string, Json> json;  // by controller name
   std::map<std::string, std::shared_ptr<const koopman::KoopmanModel>> built;
   bool frozen = false;  // after the nominal build: scenario builds only read
   io::LoadOptions Options(std::vector<std::string> only) {
@@ -188,11 +188,15 @@ struct Models {
     load.only = std::move(only);
     load.build_model = [this](ConfigNode& recipe, const model::ManipulatorPlant& plant,
                               const sim::SimOptions& integration) {
-      const std::string key = recipe.Location();
+      const std::string key = recipe.Location();  // "FILE: controllers.NAME.model"
       if (const auto it = built.find(key); it != built.end()) return it->second;
       KOOPCTL_DEMAND(!frozen);
-      json[key] = RunModelRecipe(recipe, plant, integration);
-      return built[key] = std::make_shared<const koopman::KoopmanModel>(koopman::KoopmanModel::FromJson(json[key], key));
+      const std::string prefix = "controllers.", suffix = ".model";
+      const size_t at = key.rfind(prefix);
+      KOOPCTL_DEMAND(at != std::string::npos && key.size() > at + prefix.size() + suffix.size());
+      const std::string name = key.substr(at + prefix.size(), key.size() - at - prefix.size() - suffix.size());
+      json[name] = RunModelRecipe(recipe, plant, integration);
+      return built[key] = std::make_shared<const koopman::KoopmanModel>(koopman::KoopmanModel::FromJson(json[name], key));
     };
     return load;
   }
@@ -414,11 +418,7 @@ Json SweepSummary(const SweepArgs& args, const Study& study, const Layout& layou
   out["per_controller"] = per;
   out["figures"] = figures["figures"];
   Json model_files = Json::object();
-  for (const auto& item : models.json) {
-    const std::string name = item.first.substr(std::string("controllers.").size(),
-                                               item.first.size() - std::string("controllers.").size() - std::string(".model").size());
-    model_files[name] = name + "_model.json";
-  }
+  for (const auto& item : models.json) model_files[item.first] = item.first + "_model.json";
   out["outputs"] = {{"scenarios", "scenarios.csv"}, {"models", model_files}};
   return out;
 }
@@ -487,7 +487,7 @@ Json Sweep(const SweepArgs& args) {
     const Json figures = StageFigures(args.out, BoxPlots(study, *layout), {{"scenarios.csv", csv}}, out);
     summary = SweepSummary(args, study, *layout, rows, figures, models);
     for (const auto& [name, file] : summary["outputs"]["models"].items()) {
-      out.AddJson(args.out / file.get<std::string>(), models.json.at("controllers." + name + ".model"));
+      out.AddJson(args.out / file.get<std::string>(), models.json.at(name));
     }
     out.AddJson(args.out / "summary.json", summary);  // last: the set's mark (io::OutputSet)
     out.Commit();

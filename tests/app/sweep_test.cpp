@@ -66,7 +66,7 @@ testing::CliResult RunSweep(const std::string& args, const fs::path& out) {
 
 TEST(SweepTest, RowsAreTheSamplersDrawsAndSimulatesMetrics) {
   const fs::path dir = testing::ScratchDir("sweep_rows");
-  const auto r = RunSweep("--scenarios 3 --seed 9 --quiet", dir / "out");
+  const auto r = RunSweep("--scenarios 3 --seed 9 --controllers pid,fosmc --quiet", dir / "out");
   ASSERT_EQ(r.status, 0) << r.err;
   const SweepCsv csv = ReadSweepCsv(dir / "out" / "scenarios.csv");
   ASSERT_EQ(csv.rows.size(), 6u);  // 3 scenarios x 2 controllers, scenario-major
@@ -116,7 +116,7 @@ TEST(SweepTest, RowsAreTheSamplersDrawsAndSimulatesMetrics) {
 
 TEST(SweepTest, SummaryIsTheStatisticsOfTheRows) {
   const fs::path dir = testing::ScratchDir("sweep_summary");
-  const auto r = RunSweep("--quiet", dir / "out");
+  const auto r = RunSweep("--controllers pid,fosmc --quiet", dir / "out");
   ASSERT_EQ(r.status, 0) << r.err;
   const SweepCsv csv = ReadSweepCsv(dir / "out" / "scenarios.csv");
   const Json summary = ReadJsonFile(dir / "out" / "summary.json");
@@ -159,9 +159,9 @@ TEST(SweepTest, SummaryIsTheStatisticsOfTheRows) {
 
 TEST(SweepTest, SameBytesForAnyThreadCountAndProgressUnlessQuiet) {
   const fs::path dir = testing::ScratchDir("sweep_threads");
-  const auto one = RunSweep("--threads 1", dir / "one");
+  const auto one = RunSweep("--threads 1", dir / "one");  // pid, fosmc, kfosmc
   ASSERT_EQ(one.status, 0) << one.err;
-  EXPECT_NE(one.err.find("sweep: run 10/10"), std::string::npos) << one.err;
+  EXPECT_NE(one.err.find("sweep: run 15/15"), std::string::npos) << one.err;
   const auto three = RunSweep("--threads 3 --quiet", dir / "three");
   ASSERT_EQ(three.status, 0) << three.err;
   EXPECT_EQ(three.err, "");
@@ -169,6 +169,22 @@ TEST(SweepTest, SameBytesForAnyThreadCountAndProgressUnlessQuiet) {
   EXPECT_GT(a.size(), 10u);
   ASSERT_EQ(a.size(), b.size());
   for (const auto& [name, bytes] : a) EXPECT_TRUE(b.count(name) && b.at(name) == bytes) << name;
+}
+
+TEST(SweepTest, AnInlineRecipeIsIdentifiedOnceOnTheNominalPlant) {
+  const fs::path dir = testing::ScratchDir("sweep_recipe");
+  const auto r = RunSweep("--controllers kfosmc --scenarios 2 --quiet", dir / "out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json summary = ReadJsonFile(dir / "out" / "summary.json");
+  EXPECT_EQ(summary["outputs"]["models"], Json({{"kfosmc", "kfosmc_model.json"}}));
+  // The model `simulate` identifies from the same recipe on the nominal problem.
+  const auto s = testing::RunCli("simulate " + kSweepProblem + " --controllers kfosmc --out " + (dir / "sim").string());
+  ASSERT_EQ(s.status, 0) << s.err;
+  Json swept = ReadJsonFile(dir / "out" / "kfosmc_model.json"), simulated = ReadJsonFile(dir / "sim" / "kfosmc_model.json");
+  swept["fit"].erase("timing");
+  simulated["fit"].erase("timing");
+  EXPECT_EQ(swept, simulated);
+  EXPECT_EQ(ReadSweepCsv(dir / "out" / "scenarios.csv").rows.size(), 2u);
 }
 
 TEST(SweepTest, AFailingScenarioIsNamedAndNothingIsWritten) {
