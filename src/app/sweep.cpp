@@ -336,9 +336,19 @@ int CsvColumn(const Study& study, int k) {
   return status_column + k;  // k = 0 is the status itself
 }
 
-std::vector<GnuplotFigure> BoxPlots(const Study& study, const Layout& layout) {
+// One figure per metric family; a box with no value (every run diverged before an error time)
+// is left out, and a figure without any box too (gnuplot refuses an empty box plot).
+std::vector<GnuplotFigure> BoxPlots(const Study& study, const Layout& layout, const std::vector<double>& rows) {
   std::vector<GnuplotFigure> figures;
   const int status = CsvColumn(study, 0);
+  const size_t width = layout.width(), count = study.controllers.size();
+  const auto has_value = [&](size_t c, int k, bool every_run) {
+    for (size_t pair = c; pair * width < rows.size(); pair += count) {
+      const double* row = rows.data() + pair * width;
+      if ((every_run || row[0] == 1) && std::isfinite(row[k])) return true;
+    }
+    return false;
+  };
   for (size_t f = 0; f < layout.families.size(); ++f) {
     const std::string& family = layout.families[f];
     const bool cost = family == "cost";
@@ -351,18 +361,21 @@ std::vector<GnuplotFigure> BoxPlots(const Study& study, const Layout& layout) {
        << "set title '" << family << (cost ? " (every run; a diverged run costs the penalty)" : " (runs that completed)")
        << "'\n";
     std::ostringstream plot;
-    int x = 0;
-    for (const auto& controller : study.controllers) {
+    int x = 0, boxes = 0;
+    for (size_t c = 0; c < count; ++c) {
+      const std::string& controller = study.controllers[c];
       for (size_t j = 0; j < layout.family_columns[f].size(); ++j) {
         ++x;
-        const int column = CsvColumn(study, layout.family_columns[f][j]);
+        const int k = layout.family_columns[f][j];
         const std::string label = cost ? controller : controller + " q" + std::to_string(j + 1);
         tics << (x > 1 ? ", " : "") << "'" << label << "' " << x;
+        if (!has_value(c, k, cost)) continue;
         const std::string keep = cost ? "1" : "strcol(" + std::to_string(status) + ") eq 'ok'";
-        plot << (x > 1 ? ", \\\n     " : "plot ") << "'scenarios.csv' skip 1 using (" << x << "):(strcol(3) eq '"
-             << controller << "' && " << keep << " ? column(" << column << ") : NaN) lc " << x;
+        plot << (boxes++ > 0 ? ", \\\n     " : "plot ") << "'scenarios.csv' skip 1 using (" << x << "):(strcol(3) eq '"
+             << controller << "' && " << keep << " ? column(" << CsvColumn(study, k) << ") : NaN) lc " << x;
       }
     }
+    if (boxes == 0) continue;
     gp << "set xtics (" << tics.str() << ") rotate by -30\nset xrange [0.3:" << x << ".7]\n" << plot.str() << "\n";
     figures.push_back({"box_" + family, gp.str(),
                        family + " per controller" + (cost ? "" : " and joint") + " over the scenarios (box plot)"});
@@ -484,7 +497,7 @@ Json Sweep(const SweepArgs& args) {
     const std::string csv = ScenariosCsv(study, *layout, rows);
     io::OutputSet out;
     out.Add(args.out / "scenarios.csv", csv);
-    const Json figures = StageFigures(args.out, BoxPlots(study, *layout), {{"scenarios.csv", csv}}, out);
+    const Json figures = StageFigures(args.out, BoxPlots(study, *layout, rows), {{"scenarios.csv", csv}}, out);
     summary = SweepSummary(args, study, *layout, rows, figures, models);
     for (const auto& [name, file] : summary["outputs"]["models"].items()) {
       out.AddJson(args.out / file.get<std::string>(), models.json.at(name));

@@ -187,6 +187,19 @@ TEST(SweepTest, AnInlineRecipeIsIdentifiedOnceOnTheNominalPlant) {
   EXPECT_EQ(ReadSweepCsv(dir / "out" / "scenarios.csv").rows.size(), 2u);
 }
 
+TEST(SweepTest, AMetricNoRunReachedHasEmptyCellsAndNoBoxPlot) {
+  const fs::path dir = testing::ScratchDir("sweep_no_value");
+  // Every run ends at 0.1 s, before the error time 0.25 s.
+  const auto r = RunSweep("--controllers pid --scenarios 2 --set simulation.t_final=0.1 --quiet", dir / "out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const SweepCsv csv = ReadSweepCsv(dir / "out" / "scenarios.csv");
+  ASSERT_EQ(csv.rows.size(), 2u);
+  EXPECT_EQ(csv.Cell(0, "error_at_0.25_1"), "");
+  EXPECT_EQ(ReadJsonFile(dir / "out" / "summary.json")["per_controller"]["pid"]["columns"]["error_at_0.25_1"], Json({{"n", 0}}));
+  EXPECT_FALSE(fs::exists(dir / "out" / "box_error_at_0.25.png"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "box_ise.png"));
+}
+
 TEST(SweepTest, AFailingScenarioIsNamedAndNothingIsWritten) {
   const fs::path dir = testing::ScratchDir("sweep_fails");
   // The third listed scenario cannot be built: a negative mass.
