@@ -486,8 +486,9 @@ Json Sweep(const SweepArgs& args) {
   const size_t first = first_s * study.controllers.size(), last = last_s * study.controllers.size();
   SweepProgress progress(!args.quiet, last - first, Clock::now());
   std::vector<double> mine;
+  const Clock::time_point runs_start = Clock::now();
   dist::Checked([&] { mine = EvaluateShare(args, study, models, *layout, first, last, progress); });
-  const double run_seconds = SweepSeconds(start);
+  const double run_seconds = SweepSeconds(runs_start);  // rank 0's share, and waiting for the others
   const std::vector<double> rows = dist::GatherToRoot(mine);
 
   Json summary;

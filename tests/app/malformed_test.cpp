@@ -116,7 +116,7 @@ TEST(MalformedCorpusTest, CoversEveryFormatWithAtLeastSixtyCases) {
   }
   EXPECT_EQ(kinds, (std::set<std::string>{"csv", "identify", "json", "mat", "model", "problem", "report", "special"}));
   EXPECT_EQ(verbs,
-            (std::set<std::string>{"collect", "identify", "plot", "reproduce", "select", "simulate", "tune", "validate"}));
+            (std::set<std::string>{"collect", "identify", "plot", "reproduce", "select", "simulate", "sweep", "tune", "validate"}));
 }
 
 }  // namespace
