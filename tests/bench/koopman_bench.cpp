@@ -4,7 +4,12 @@
 // loss, one residual block per pair, one problem per output row).
 #include <benchmark/benchmark.h>
 
+#include <tbb/global_control.h>
+
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
 #include <random>
 
 #include <Eigen/Core>
@@ -159,5 +164,101 @@ void BM_GramSyrk(benchmark::State& state) { GramFloor(state, true); }
 void BM_GramProduct(benchmark::State& state) { GramFloor(state, false); }
 BENCHMARK(BM_GramSyrk)->Arg(37)->Arg(153)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GramProduct)->Arg(37)->Arg(153)->Unit(benchmark::kMillisecond);
+
+// Issue 18, must-show 4: Huber by IRLS (one weight per snapshot, from the closed form) against the
+// closed form on the same 200k x 100 data, paired in one run on 2 threads (oneTBB). 5 % of the
+// snapshots' targets carry outliers (+10; the clean fit's residual rms is 0.026 per state, so the
+// scale 0.2 keeps clean pairs inside the quadratic part). Times are process CPU (std::clock: the
+// machine is shared) and wall; the ratio is Huber's CPU over the closed form's.
+double CpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+const Trajectories& DataWithOutliers() {
+  static const Trajectories data = [] {
+    Trajectories d = MakeData(20, 1);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (auto& X : d.states)
+      for (long k = 1; k < X.rows(); ++k)
+        if (u(rng) < 0.05) X.row(k).array() += 10.0;  // a spike in one sample: that pair's target
+    return d;
+  }();
+  return data;
+}
+
+void BM_HuberIrlsOverClosedForm(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+  const IdentifyConfig closed = Config("closed_form");
+  nlohmann::json huber_json = {{"method", "edmdc"}, {"seed", 3},
+                               {"dictionary", {{{"type", "monomials"}, {"degree", 3}},
+                                               {{"type", "rbf"}, {"kernel", "thin_plate"}, {"width", 2.0},
+                                                {"centers", {{"kmeans", 64}}}}}},
+                               {"regularization", {{"type", "ridge"}, {"lambda", 1e-8}}},
+                               {"solver", "ceres"}, {"loss", {{"type", "huber"}, {"scale", 0.2}}}};
+  const IdentifyConfig huber = IdentifyConfig::FromJson(huber_json, "bench.json");
+  for (auto _ : state) {
+    double c0 = CpuSeconds();
+    auto w0 = std::chrono::steady_clock::now();
+    const IdentifyResult a = Identify(DataWithOutliers(), closed);
+    const double closed_cpu = CpuSeconds() - c0;
+    const double closed_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    c0 = CpuSeconds();
+    w0 = std::chrono::steady_clock::now();
+    const IdentifyResult b = Identify(DataWithOutliers(), huber);
+    const double huber_cpu = CpuSeconds() - c0;
+    const double huber_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    benchmark::DoNotOptimize(a.model.A().data());
+    benchmark::DoNotOptimize(b.model.A().data());
+    state.counters["closed_form_cpu_s"] = closed_cpu;
+    state.counters["closed_form_wall_s"] = closed_wall;
+    state.counters["huber_cpu_s"] = huber_cpu;
+    state.counters["huber_wall_s"] = huber_wall;
+    state.counters["huber_over_closed_cpu"] = huber_cpu / closed_cpu;
+    state.counters["huber_over_closed_wall"] = huber_wall / closed_wall;
+    state.counters["huber_solve_s"] = b.timing.value("solve_s", 0.0);
+    state.counters["closed_solve_s"] = a.timing.value("solve_s", 0.0);
+    const auto& summary = b.model.fit()["solver_summary"];
+    if (summary.contains("irls")) state.counters["irls_iterations"] = summary["irls"]["iterations"].get<double>();
+    double load[1] = {0};
+    if (getloadavg(load, 1) == 1) state.counters["load_1min"] = load[0];
+  }
+}
+BENCHMARK(BM_HuberIrlsOverClosedForm)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
+// Issue 18, must-show 5: the multi-step fit of the recommended lift (153 regressors) on the 400k
+// pairs, H = 50, against the closed form of the same run. Every window (stride 1) would cost
+// ~1.4e12 flops per evaluation: the bench takes every 100th start (4,000 windows) and a capped
+// number of iterations, and reports the time per L-BFGS iteration; the cost scales with windows.
+void BM_MultiStep400k(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+  const int stride = static_cast<int>(state.range(0)), iterations = static_cast<int>(state.range(1));
+  nlohmann::json base = {{"method", "edmdc"}, {"dictionary", Lift("recommended")},
+                         {"regularization", {{"type", "ridge"}, {"lambda", 3e-11}}}};
+  const IdentifyConfig closed = IdentifyConfig::FromJson(base, "bench.json");
+  base.update({{"objective", "multi_step"}, {"horizon", 50}, {"stride", stride},
+               {"lbfgs", {{"max_iterations", iterations}}}});
+  const IdentifyConfig multi = IdentifyConfig::FromJson(base, "bench.json");
+  for (auto _ : state) {
+    double c0 = CpuSeconds();
+    const IdentifyResult a = Identify(Data400k(), closed);
+    const double closed_cpu = CpuSeconds() - c0;
+    c0 = CpuSeconds();
+    const IdentifyResult b = Identify(Data400k(), multi);
+    const double multi_cpu = CpuSeconds() - c0;
+    benchmark::DoNotOptimize(a.model.A().data());
+    benchmark::DoNotOptimize(b.model.A().data());
+    const auto& ms = b.model.fit()["multi_step"];
+    const double its = ms["lbfgs"]["iterations"].get<double>();
+    state.counters["closed_form_cpu_s"] = closed_cpu;
+    state.counters["multi_step_cpu_s"] = multi_cpu;
+    state.counters["multi_step_solve_s"] = b.timing.value("solve_s", 0.0) - a.timing.value("solve_s", 0.0);
+    state.counters["windows"] = ms["windows"].get<double>();
+    state.counters["lbfgs_iterations"] = its;
+    state.counters["converged"] = ms["lbfgs"]["converged"].get<bool>() ? 1 : 0;
+    state.counters["cpu_s_per_iteration"] = (multi_cpu - closed_cpu) / std::max(1.0, its);
+    double load[1] = {0};
+    if (getloadavg(load, 1) == 1) state.counters["load_1min"] = load[0];
+  }
+}
+BENCHMARK(BM_MultiStep400k)->Args({100, 20})->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
