@@ -248,6 +248,28 @@ TEST(Robust, IrlsRecoversTheCleanSystemWithEitherWeights) {
     EXPECT_EQ(huber.status, IdentifyStatus::kConverged) << huber.message;
     EXPECT_LT(huber.model.fit()["solver_summary"]["irls"]["iterations"].get<int>(), 50);
   }
+  // The answer is the IRLS fixed point: with the weights of its own residuals, the weighted normal
+  // equations, formed here from scratch, give it back. IRLS updates its sums by the pairs whose
+  // weight moved; a wrong update would leave a point off by the outliers' pull (~1e-1).
+  const auto huber = Identify(data, Config(Linear({{"solver", "ceres"}, {"loss", {{"type", "huber"}, {"scale", 0.01}}}})));
+  const MatrixX Ah = huber.model.A(), Bh = huber.model.B();
+  MatrixX gram = MatrixX::Zero(5, 5), cross = MatrixX::Zero(5, 3);
+  long pairs = 0;
+  for (size_t e = 0; e < data.states.size(); ++e) {
+    VectorX theta(5);
+    theta << data.states[e].row(0).transpose(), data.inputs[e].row(0).transpose();
+    const VectorX next = data.states[e].row(1).transpose();
+    const double s2 = (next - Ah * theta.head(3) - Bh * theta.tail(2)).squaredNorm();
+    const double w = s2 <= 0.01 * 0.01 ? 1.0 : 0.01 / std::sqrt(s2);
+    gram += w * theta * theta.transpose();
+    cross += w * theta * next.transpose();
+    ++pairs;
+  }
+  gram.diagonal().array() += 1e-8 * static_cast<double>(pairs);
+  const MatrixX W = gram.ldlt().solve(cross);
+  // 1e-6: IRLS stops at a 1e-10 relative change of the objective, not at the exact fixed point.
+  EXPECT_LT(testing::RelativeError(MatrixX(W.topRows(3).transpose()), Ah), 1e-6);
+  EXPECT_LT(testing::RelativeError(MatrixX(W.bottomRows(2).transpose()), Bh), 1e-6);
 }
 
 }  // namespace
