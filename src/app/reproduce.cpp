@@ -27,6 +27,7 @@ const std::vector<std::string> kLaws{"corrected", "shortcut", "paper"};
 // The reproduction's inputs, every one of them read and validated before anything is run.
 struct Inputs {
   fs::path problem, out, mismatch, collect, identify;
+  fs::path mpc, mismatch_mpc;  // beside the problem: the MPC blocks of the beyond-the-paper section
   std::string pid_other_output;  // the reading of eq. (6) the problem's PID does not use
 };
 
@@ -54,10 +55,12 @@ std::string NeedsAll(const std::vector<std::string>& names) {
 Inputs CheckInputs(const ReproduceArgs& args) {
   Inputs in{args.problem, args.out, Beside(args.problem, args.mismatch, "payload_mismatch.json"),
             Beside(args.problem, args.collect, "arm_collect.json"),
-            Beside(args.problem, args.identify, "arm_identify.json"), "acceleration"};
+            Beside(args.problem, args.identify, "arm_identify.json"), Beside(args.problem, {}, "mpc_2dof.json"),
+            Beside(args.problem, {}, "payload_mismatch_mpc.json"), "acceleration"};
   KOOPCTL_THROW_UNLESS(!fs::exists(in.out) || fs::is_directory(in.out),
                        in.out.string() << ": --out exists and is not a folder");
-  io::GuardOutputs({in.problem, in.mismatch, in.collect, in.identify}, {in.out});
+  io::GuardOutputs({in.problem, in.mismatch, in.collect, in.identify, in.mpc, in.mismatch_mpc}, {in.out});
+  CheckMpcInputs(in.mpc, in.mismatch_mpc);
   RequireBlocks(in.problem, "controllers", kPaperControllers, NeedsAll(kPaperControllers));
   RequireBlocks(in.problem, "tuning", kTunedControllers, "the tuning study tunes pid, fosmc and kfosmc by their "
                                                          "tuning blocks");
@@ -191,6 +194,8 @@ Json Reproduce(const ReproduceArgs& args) {
   r.identification = StudyIdentification(in.collect, in.identify, in.out / "identification", data);  // 7.
   r.mismatch = SimulateInto({in.mismatch, {}, {}, in.out / "mismatch", nullptr}, data);               // 8.
   r.tuning = StudyTuning(in.problem, args.tuning_budget, in.out / "tuning", data);                    // 9.
+  r.beyond = StudyBeyond({in.problem, in.mpc, in.mismatch, in.mismatch_mpc}, r.tuning, r.mismatch,  // 9b.
+                         in.out / "beyond", data);
   r.claims = ComputeClaims(in, r);  // 10.
   data.Commit();
   r.figures = DrawFigures(in, r.tuning);  // 11.

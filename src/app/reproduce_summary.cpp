@@ -151,6 +151,7 @@ Json ReproductionJson(const Reproduction& r) {
                      {"runs", r.mismatch["runs"]}};
   out["tuning"] = r.tuning;
   out["figures"] = r.figures;
+  if (!r.beyond.is_null()) out["beyond_the_paper"] = r.beyond;
   return out;
 }
 
@@ -204,6 +205,7 @@ std::string ClaimsMarkdown(const Reproduction& r) {
         "run with `koopctl simulate`. Figure: `figures/tuning_convergence.png`.\n\n<!-- begin:tuning -->\n";
   TuningTable(md, r.tuning);
   md << "<!-- end:tuning -->\n\nFigures: `figures/`, listed with captions in `figures/figures.md`.\n";
+  if (!r.beyond.is_null()) md << BeyondMarkdown(r.beyond);
   return md.str();
 }
 

@@ -6,6 +6,7 @@ target_sources(koopctl PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/plot.cpp
   ${CMAKE_CURRENT_LIST_DIR}/plot_validation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/reproduce.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/reproduce_beyond.cpp
   ${CMAKE_CURRENT_LIST_DIR}/reproduce_figures.cpp
   ${CMAKE_CURRENT_LIST_DIR}/reproduce_steps.cpp
   ${CMAKE_CURRENT_LIST_DIR}/reproduce_summary.cpp

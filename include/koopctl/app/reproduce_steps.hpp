@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "koopctl/app/claims.hpp"
@@ -69,6 +70,33 @@ Json StudyTuning(const std::filesystem::path& problem, long budget, const std::f
 inline const std::vector<std::string> kTunedControllers{"pid", "fosmc", "kfosmc"};
 inline constexpr std::uint64_t kTuningSeed = 1;
 
+/// "Beyond the paper" (issue 21, src/app/reproduce_beyond.cpp): Koopman MPC, kept apart from the
+/// paper's claims. Its weights and model recipe are the koopman_mpc blocks of `mpc` (the paper's
+/// task) and `mismatch_mpc` (the mismatch problem), each placed into the problem it is compared on.
+struct BeyondInputs {
+  std::filesystem::path paper, mpc, mismatch, mismatch_mpc;
+};
+/// InputError unless both files have a controllers.koopman_mpc block (before anything runs).
+void CheckMpcInputs(const std::filesystem::path& mpc_problem, const std::filesystem::path& mismatch_mpc_problem);
+/// The MPC on `paper` under its tuning blocks' `set` (the 50 N·m limit), beside the tuned PID,
+/// FOSMC and KFOSMC of `tuning` (StudyTuning's summary: reused, not tuned again) under the tuning
+/// study's cost; and on `mismatch` (its recipe identifies the model on the true arm) beside the
+/// FOSMC of `mismatch_report` (the reproduction's mismatch runs). Stages under `dir`
+/// paper_task/ and payload_mismatch/ (report.json without wall times, koopman_mpc.csv,
+/// koopman_mpc_model.json). Returns the summary with its computed claims (mpc_within_limit,
+/// mpc_cost, mpc_payload_mismatch).
+Json StudyBeyond(const BeyondInputs& in, const Json& tuning, const Json& mismatch_report,
+                 const std::filesystem::path& dir, io::OutputSet& out);
+/// claims.md's "Beyond the paper" section (after the paper's claims and tables) from that summary.
+std::string BeyondMarkdown(const Json& beyond);
+/// mpc_within_limit: holds iff every joint's saturation time is 0 and max |commanded τ| <= its limit.
+Claim MpcWithinLimit(const std::vector<double>& limit, const std::vector<double>& saturation_time,
+                     const std::vector<double>& max_commanded);
+/// mpc_cost: holds iff the MPC's cost is at most the lowest of the tuned (name, cost) pairs.
+Claim MpcCost(double mpc, const std::vector<std::pair<std::string, double>>& tuned);
+/// mpc_payload_mismatch: holds iff the MPC's joint-1 RMSE is at most FOSMC's (nominal model).
+Claim MpcMismatch(double mpc_rmse_q1, double fosmc_rmse_q1);
+
 /// Everything `reproduce` measured, held in memory until the summary is written.
 struct Reproduction {
   std::filesystem::path problem;
@@ -81,6 +109,7 @@ struct Reproduction {
   Json identification;  ///< StudyIdentification's summary
   Json mismatch;        ///< the mismatch problem's report (mismatch/report.json)
   Json tuning;          ///< StudyTuning's summary
+  Json beyond;          ///< StudyBeyond's summary (null: not run)
   std::vector<Claim> claims;
   Json figures;  ///< [{name, png, script, caption}]
 };
