@@ -2,6 +2,7 @@
 // sides with values constructed here, and the verdict's wording follows `holds`.
 
 #include "koopctl/app/claims.hpp"
+#include "koopctl/app/reproduce_steps.hpp"
 
 #include <gtest/gtest.h>
 
@@ -99,6 +100,38 @@ TEST(ClaimsTest, SlidingHoldsWhenTheProblemsSurfaceStaysBelowOneThousandth) {
   EXPECT_FALSE(FosmcSliding(1.1e-3, 0.35, 2).holds);
   ExpectWordingFollowsHolds(FosmcSliding(1e-5, 0.35, 2));
   ExpectWordingFollowsHolds(FosmcSliding(0.35, 0.35, 2));
+}
+
+// Beyond the paper (issue 21): the MPC's verdicts flip exactly at their criteria.
+TEST(ClaimsTest, MpcWithinLimitHoldsOnlyWithoutSaturationAndAtMostTheLimit) {
+  const std::vector<double> limit{50, 50};
+  EXPECT_TRUE(MpcWithinLimit(limit, {0, 0}, {50, 12}).holds);  // at the limit exactly: not beyond it
+  EXPECT_FALSE(MpcWithinLimit(limit, {0, 0}, {50.001, 12}).holds);
+  EXPECT_FALSE(MpcWithinLimit(limit, {0, 1e-4}, {50, 12}).holds);
+  EXPECT_FALSE(MpcWithinLimit({50, 10}, {0, 0}, {20, 12}).holds);  // per joint
+  ExpectWordingFollowsHolds(MpcWithinLimit(limit, {0, 0}, {50, 12}));
+  ExpectWordingFollowsHolds(MpcWithinLimit(limit, {0.02, 0}, {180, 12}));
+  EXPECT_EQ(MpcWithinLimit(limit, {0, 0}, {49, 12}).measured["max_abs_commanded_torque"][0].get<double>(), 49);
+}
+
+TEST(ClaimsTest, MpcCostHoldsAtMostTheLowestTunedCost) {
+  const std::vector<std::pair<std::string, double>> tuned{{"pid", 3.37}, {"fosmc", 2.59}, {"kfosmc", 2.54}};
+  EXPECT_TRUE(MpcCost(2.54, tuned).holds);
+  EXPECT_TRUE(MpcCost(2.38, tuned).holds);
+  EXPECT_FALSE(MpcCost(2.55, tuned).holds);  // below PID and FOSMC is not enough
+  const Claim c = MpcCost(2.85, tuned);
+  EXPECT_NE(c.verdict.find("lowest: kfosmc"), std::string::npos) << c.verdict;
+  EXPECT_EQ(c.measured["tuned"]["fosmc"].get<double>(), 2.59);
+  ExpectWordingFollowsHolds(c);
+  ExpectWordingFollowsHolds(MpcCost(2.38, tuned));
+}
+
+TEST(ClaimsTest, MpcMismatchHoldsAtMostFosmcsJointOneRmse) {
+  EXPECT_TRUE(MpcMismatch(0.0025, 0.0088).holds);
+  EXPECT_TRUE(MpcMismatch(0.0088, 0.0088).holds);
+  EXPECT_FALSE(MpcMismatch(0.0089, 0.0088).holds);
+  ExpectWordingFollowsHolds(MpcMismatch(0.0025, 0.0088));
+  ExpectWordingFollowsHolds(MpcMismatch(0.01, 0.0088));
 }
 
 }  // namespace

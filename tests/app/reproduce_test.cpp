@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <set>
 
 #include "cli_helpers.hpp"
@@ -86,6 +88,68 @@ void ExpectTuningStudy(const fs::path& dir, const Json& study, long budget) {
   EXPECT_LE(study["controllers"]["fosmc"]["tuned_over_paper"].get<double>(), 0.8);
 }
 
+// Issue 21's beyond-the-paper section: its verdicts recomputed here from the files the run wrote
+// (the MPC's report, the tuning study's tune.json, the mismatch runs), not read from the summary.
+void ExpectBeyondStudy(const fs::path& dir, const Json& rep) {
+  ASSERT_TRUE(rep.contains("beyond_the_paper"));
+  const Json& beyond = rep["beyond_the_paper"];
+  std::map<std::string, Json> claims;
+  for (const auto& c : beyond["claims"]) claims[c["id"].get<std::string>()] = c;
+  ASSERT_EQ(claims.size(), 3u);
+  for (const auto& c : rep["claims"]) EXPECT_EQ(claims.count(c["id"].get<std::string>()), 0u) << "kept apart";
+
+  const Json paper = ReadJson(dir / "beyond" / "paper_task" / "report.json");
+  ASSERT_EQ(paper["runs"].size(), 1u);
+  const Json& run = paper["runs"][0];
+  EXPECT_EQ(run["type"], "koopman_mpc");
+  EXPECT_FALSE(run["controller"].contains("timing")) << "wall times would change the bytes";
+  EXPECT_EQ(paper["problem"]["plant"]["torque_limit"], 50) << "the tuning blocks' limit";
+  // Must-show 2: the MPC never commands more than the limit, so it never saturates.
+  const Json& m = run["metrics"];
+  bool within = true;
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_EQ(m["saturation_time"][j].get<double>(), 0.0) << j;
+    EXPECT_LE(m["max_abs_commanded_torque"][j].get<double>(), 50.0) << j;
+    within = within && m["saturation_time"][j].get<double>() == 0 && m["max_abs_commanded_torque"][j].get<double>() <= 50;
+  }
+  EXPECT_EQ(claims["mpc_within_limit"]["holds"].get<bool>(), within);
+  // The cost, recomputed from the run's metrics and the tuning study's cost block; the tuned costs
+  // are tune.json's best points (one nominal scenario of weight 1), not tuned again.
+  const Json cost_block = ReadJson(dir / "tuning" / "pid" / "tune.json")["cost"];
+  ASSERT_EQ(cost_block["tracking"], "ise");
+  const double mpc_cost = cost_block["w_tracking"].get<double>() * (m["ise"][0].get<double>() + m["ise"][1].get<double>()) +
+                          cost_block["w_effort"].get<double>() * (m["effort"][0].get<double>() + m["effort"][1].get<double>()) +
+                          cost_block["w_variation"].get<double>() *
+                              (m["torque_variation"][0].get<double>() + m["torque_variation"][1].get<double>());
+  const Json& rows = beyond["paper_task"]["controllers"];
+  EXPECT_NEAR(rows["koopman_mpc"]["cost"].get<double>(), mpc_cost, 1e-12 * mpc_cost);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const char* name : {"pid", "fosmc", "kfosmc"}) {
+    const Json tune = ReadJson(dir / "tuning" / name / "tune.json");
+    ASSERT_EQ(tune["scenarios"].size(), 1u) << name;
+    EXPECT_EQ(rows[name]["cost"], tune["best"]["cost"]) << name;
+    EXPECT_EQ(rows[name]["saturation_time"], tune["best"]["scenarios"][0]["saturation_time"]) << name;
+    lowest = std::min(lowest, tune["best"]["cost"].get<double>());
+  }
+  EXPECT_EQ(claims["mpc_cost"]["holds"].get<bool>(), rows["koopman_mpc"]["cost"].get<double>() <= lowest);
+  // payload_mismatch: the MPC's run against the reproduction's FOSMC run on the nominal model.
+  const Json mismatch = ReadJson(dir / "beyond" / "payload_mismatch" / "report.json");
+  const Json fosmc = ReadJson(dir / "mismatch" / "report.json")["runs"][0];
+  ASSERT_EQ(fosmc["name"], "fosmc");
+  EXPECT_EQ(mismatch["problem"]["plant"], ReadJson(dir / "mismatch" / "report.json")["problem"]["plant"]);
+  const double mpc_rmse = mismatch["runs"][0]["metrics"]["rmse"][0].get<double>();
+  const double fosmc_rmse = fosmc["metrics"]["rmse"][0].get<double>();
+  EXPECT_EQ(claims["mpc_payload_mismatch"]["measured"]["koopman_mpc_rmse_q1"].get<double>(), mpc_rmse);
+  EXPECT_EQ(claims["mpc_payload_mismatch"]["holds"].get<bool>(), mpc_rmse <= fosmc_rmse);
+  EXPECT_TRUE(claims["mpc_payload_mismatch"]["holds"].get<bool>()) << "must-show 2: MPC " << mpc_rmse << ", FOSMC " << fosmc_rmse;
+  // claims.md: the section comes after the paper's claims and every table of the reproduction.
+  const std::string md = ReadText(dir / "claims.md");
+  const size_t heading = md.find("## Beyond the paper");
+  ASSERT_NE(heading, std::string::npos);
+  EXPECT_GT(heading, md.find("<!-- end:tuning -->"));
+  for (const auto& [id, c] : claims) EXPECT_NE(md.find("| " + id + " |", heading), std::string::npos) << id;
+}
+
 TEST(ReproduceTest, PaperStudyIsComputedConsistentAndRepeatable) {
   const long kBudget = 8;  // the tuning study's budget per controller: enough to move, small to run
   const fs::path a = ScratchDir("reproduce_a"), b = ScratchDir("reproduce_b");
@@ -96,7 +160,8 @@ TEST(ReproduceTest, PaperStudyIsComputedConsistentAndRepeatable) {
   }
   // Must-show 5: the same inputs give the same bytes.
   for (const char* file : {"report.json", "reproduction.json", "claims.md", "laws/report.json", "tuning/pid/tune.json",
-                           "tuning/kfosmc/tune.json", "tuning/convergence.csv"}) {
+                           "tuning/kfosmc/tune.json", "tuning/convergence.csv", "beyond/paper_task/report.json",
+                           "beyond/payload_mismatch/koopman_mpc.csv"}) {
     EXPECT_EQ(ReadText(a / file), ReadText(b / file)) << file;
   }
   const Json rep = ReadJson(a / "reproduction.json");
@@ -181,6 +246,7 @@ TEST(ReproduceTest, PaperStudyIsComputedConsistentAndRepeatable) {
   // Issue 7 item 10: the tuning study, as `koopctl tune` writes it, and its convergence curve.
   ExpectTuningStudy(a, rep["tuning"], kBudget);
   EXPECT_TRUE(fs::is_regular_file(a / "figures" / "tuning_convergence.png"));
+  ExpectBeyondStudy(a, rep);
 }
 
 TEST(ReproduceTest, PidGainsThatGiveHalfARadianMakeTheClaimHold) {

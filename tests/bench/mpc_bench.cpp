@@ -3,11 +3,13 @@
 // once from data on the arm outside the timing. Each timed iteration is one closed loop of
 // `t_final` seconds through sim::Simulate; the counters are the controller's own per-update
 // record (KoopmanMpc::stats(), the numbers of the run report's `timing`):
-//   median_us, p99_us, max_us   solve wall time per update (linear term, warm start, minqp, results)
+//   median_us, p99_us, max_us   wall time per update, the whole update (lift, linear term, the
+//                               unconstrained optimum, the active-set guesses, minqp when they fail)
 //   p99_over_period             the real-time target is <= 0.25
 //   cpu_median_us, cpu_p99_us, cpu_p99_over_period  the same on the thread's CPU clock (a shared,
 //                               loaded machine preempts the solve: the wall p99 then measures the queue)
 //   iterations                  mean solver iterations per update; fallbacks: updates that fell back
+//   unconstrained, active_set   fractions of the updates settled without minqp (KoopmanMpc::Solve)
 // One benchmark per ALGLIB algorithm, box bounds only and with joint-angle bounds (general linear
 // constraints: QuickQP does not take them).
 
@@ -52,7 +54,7 @@ void RunMpc(benchmark::State& state, const std::string& solver, bool output_boun
   io::Problem p = LoadMpc(overrides);
   auto& mpc = dynamic_cast<control::KoopmanMpc&>(*p.controllers.at(0).controller);
   std::vector<double> times, cpu;
-  double iterations = 0, fallbacks = 0, updates = 0;
+  double iterations = 0, fallbacks = 0, updates = 0, unconstrained = 0, active_set = 0;
   for (auto _ : state) {
     const sim::SimResult r = sim::Simulate(*p.plant, mpc, *p.reference, *p.disturbance, p.initial_state, p.simulation, {});
     if (r.status != sim::SimStatus::kOk) state.SkipWithError("the closed loop diverged");
@@ -62,6 +64,8 @@ void RunMpc(benchmark::State& state, const std::string& solver, bool output_boun
     iterations += static_cast<double>(s.iterations_total);
     fallbacks += static_cast<double>(s.fallbacks);
     updates += static_cast<double>(s.updates);
+    unconstrained += static_cast<double>(s.unconstrained);
+    active_set += static_cast<double>(s.active_set);
   }
   const double period = mpc.params().period.value_or(1e-3);
   state.counters["median_us"] = 1e6 * Quantile(times, 0.5);
@@ -74,6 +78,8 @@ void RunMpc(benchmark::State& state, const std::string& solver, bool output_boun
   state.counters["iterations"] = iterations / updates;
   state.counters["fallbacks"] = fallbacks;
   state.counters["updates"] = updates;
+  state.counters["unconstrained"] = unconstrained / updates;
+  state.counters["active_set"] = active_set / updates;
 }
 
 void BM_MpcQuickQp(benchmark::State& state) { RunMpc(state, "quickqp", false); }

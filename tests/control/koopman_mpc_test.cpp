@@ -161,6 +161,9 @@ void ExpectFirstMovesAreLq(long held) {
   }
   EXPECT_EQ(mpc.stats().updates, 4);
   EXPECT_EQ(mpc.stats().fallbacks, 0);
+  // No bound: each update is settled by the unconstrained optimum -H⁻¹ g, without the solver.
+  EXPECT_EQ(mpc.stats().unconstrained, 4);
+  EXPECT_EQ(mpc.stats().iterations_total, 0);
 }
 
 TEST(KoopmanMpcTest, FirstMoveIsTheFiniteHorizonLqSolution) { ExpectFirstMovesAreLq(1); }
@@ -191,7 +194,98 @@ TEST(KoopmanMpcTest, AppliedInputsStayWithinActiveBounds) {
     }
     EXPECT_GT(at_bound, 10) << "the bounds should be active";
     EXPECT_EQ(mpc.stats().fallbacks, 0);
+    // An update whose unconstrained optimum leaves the box goes to the solver.
+    EXPECT_LE(mpc.stats().unconstrained, 60 - at_bound);
   }
+}
+
+// The QP condensed here independently (exact linear model, C = I, period = dt): H and the linear
+// term g = Γᵀ Q̄ (Φ x - r̄) - [R_Δ u_prev; 0], so that a plan can be checked against the KKT conditions.
+struct CondensedLq {
+  MatrixX H, Gamma, Phi;
+  VectorX qbar;
+  CondensedLq(const LinearArm& arm, const KoopmanMpcParams& p) {
+    const int N = static_cast<int>(p.horizon), n = 4, m = 2;
+    Gamma = MatrixX::Zero(N * n, N * m);
+    Phi = MatrixX::Zero(N * n, n);
+    qbar.resize(N * n);
+    MatrixX power = MatrixX::Identity(n, n);
+    for (int j = 0; j < N; ++j) {
+      for (int i = 0; i <= j; ++i) {
+        MatrixX lag = MatrixX::Identity(n, n);
+        for (int k = 0; k < j - i; ++k) lag = arm.A * lag;
+        Gamma.block(j * n, i * m, n, m) = lag * arm.B;
+      }
+      power = arm.A * power;
+      Phi.middleRows(j * n, n) = power;
+      qbar.segment(j * n, n) << p.q, p.q_velocity;
+    }
+    MatrixX D = MatrixX::Identity(N * m, N * m);  // input differences u_j - u_{j-1}
+    for (int j = 1; j < N; ++j) D.block(j * m, (j - 1) * m, m, m) = -MatrixX::Identity(m, m);
+    VectorX rbar(N * m), rdbar(N * m);
+    for (int j = 0; j < N; ++j) {
+      rbar.segment(j * m, m) = p.r;
+      rdbar.segment(j * m, m) = p.r_delta;
+    }
+    H = Gamma.transpose() * qbar.asDiagonal() * Gamma + MatrixX(rbar.asDiagonal()) +
+        D.transpose() * rdbar.asDiagonal() * D;
+  }
+  VectorX G(const VectorX& x, const VectorX& refs, const Vec2& u_prev, const Vec2& r_delta) const {
+    VectorX g = Gamma.transpose() * qbar.asDiagonal() * (Phi * x - refs);
+    g.head(2) -= r_delta.cwiseProduct(u_prev);
+    return g;
+  }
+};
+
+// With bounds active, every plan the controller returns (closed form or minqp) is the QP's
+// solution: within the bounds, gradient H U + g zero on the free moves and pointing out of the box
+// at the held ones. The closed-form active-set path must be exercised.
+TEST(KoopmanMpcTest, PlansMeetTheKktConditionsWithActiveBounds) {
+  const LinearArm arm;
+  KoopmanMpcParams params = Weights();
+  params.input_bounds = MpcBounds{Vec2(-0.8, -0.5), Vec2(0.6, 0.5)};
+  KoopmanMpc mpc(params, arm.Model(), arm.dt, 1.0, "p.json: controllers.mpc");
+  const CondensedLq lq(arm, params);
+  ASSERT_LT((lq.H - mpc.hessian()).cwiseAbs().maxCoeff(), 1e-9 * lq.H.cwiseAbs().maxCoeff());
+  const SineRef ref;
+  VectorX x(4);
+  x << 1.0, -1.0, 0.0, 0.0;
+  Vec2 u_prev = Vec2::Zero();
+  const int N = static_cast<int>(params.horizon);
+  int held_total = 0;
+  for (int k = 0; k < 80; ++k) {
+    const double t = k * arm.dt;
+    VectorX refs(4 * N);
+    for (int j = 0; j < N; ++j) {
+      JointVec rq, rdq;
+      ref.Preview(t + (j + 1) * arm.dt, &rq, &rdq);
+      refs.segment(4 * j, 4) << rq, rdq;
+    }
+    const Vec2 u = mpc.Compute(At(t, x.head(2), x.tail(2), &ref));
+    const VectorX& U = mpc.plan();
+    const VectorX g = lq.G(x, refs, u_prev, params.r_delta);
+    const VectorX grad = lq.H * U + g;
+    const double tol = 1e-7 * (1 + g.cwiseAbs().maxCoeff());
+    for (int i = 0; i < 2 * N; ++i) {
+      const double lo = params.input_bounds->lower[i % 2], hi = params.input_bounds->upper[i % 2];
+      ASSERT_GE(U[i], lo) << "k " << k << " i " << i;
+      ASSERT_LE(U[i], hi) << "k " << k << " i " << i;
+      if (U[i] - lo < 1e-9) {
+        EXPECT_GE(grad[i], -tol) << "k " << k << " i " << i << " at the lower bound";
+        ++held_total;
+      } else if (hi - U[i] < 1e-9) {
+        EXPECT_LE(grad[i], tol) << "k " << k << " i " << i << " at the upper bound";
+        ++held_total;
+      } else {
+        EXPECT_LE(std::abs(grad[i]), tol) << "k " << k << " i " << i << " free";
+      }
+    }
+    x = arm.A * x + arm.B * u;
+    u_prev = u;
+  }
+  EXPECT_GT(held_total, 100) << "the bounds should be active";
+  EXPECT_GT(mpc.stats().active_set, 0) << "the guessed active set should settle some updates";
+  EXPECT_EQ(mpc.stats().fallbacks, 0);
 }
 
 // Output bounds: the joint-angle limit is kept although the reference leaves it.

@@ -88,18 +88,82 @@ struct KoopmanMpc::Qp {
   MatrixX Cy;             // tracked outputs: q1..qN, then dq1..dqN when velocities are weighted
   VectorX qbar;           // diag of Q̄ over the horizon (N ny)
   MatrixX H;              // condensed Hessian, nv x nv
+  Eigen::LLT<MatrixX> llt;  // its Cholesky factor: the unconstrained optimum -H⁻¹ g, per update
   MatrixX Gz, Gr;         // g = Gz z0 - Gr ref - [R_Δ u_prev; 0]
   MatrixX Phi_q, Gamma_q; // joint angles over the horizon = Phi_q z0 + Gamma_q U (output bounds)
   VectorX ylo, yhi;       // output bounds over the horizon
   VectorX lo, hi;         // input bounds over the horizon
   MpcSolver solver = MpcSolver::kQuickQp;
   // Per update.
-  VectorX x, z0, ref, g, U, warm, cl, cu;
+  VectorX x, z0, ref, g, U, warm, cl, cu, y, yu;  // y: a candidate solution; yu: the unconstrained optimum
+  // A guessed active set's equality-constrained optimum (TryActiveSet), preallocated.
+  std::vector<signed char> side;  // -1 at the lower bound, +1 at the upper, 0 free
+  std::vector<int> free_index;
+  MatrixX Hff;
+  VectorX rhs, grad;
   alglib::minqpstate state;
   alglib::minqpreport report;
   alglib::real_1d_array a_b, a_x, a_cl, a_cu;
   alglib::real_2d_array a_gamma;
 };
+
+// The QP is convex, so a point that meets the KKT conditions is its solution, exactly. For a guessed
+// active set (`side`: each variable at its lower bound, its upper bound, or free) the only candidate
+// is the optimum with those variables held at their bounds: H_FF U_F = -(g_F + H_FA U_A). It is the
+// solution when U_F lies within its bounds, the gradient H U + g points out of the box at every
+// held variable (>= 0 at a lower bound, <= 0 at an upper), and the output bounds (if any) hold
+// (their multipliers are then zero). Writes it to `y` and returns true then; false otherwise, when
+// the guess is wrong (the solver then runs). Allocates nothing.
+bool KoopmanMpc::TryActiveSet() {
+  Qp& qp = *qp_;
+  qp.free_index.clear();
+  for (int i = 0; i < qp.nv; ++i) {
+    if (qp.side[static_cast<size_t>(i)] == 0) {
+      qp.free_index.push_back(i);
+    } else {
+      qp.y[i] = qp.side[static_cast<size_t>(i)] < 0 ? qp.lo[i] : qp.hi[i];
+      if (!std::isfinite(qp.y[i])) return false;
+    }
+  }
+  const int nf = static_cast<int>(qp.free_index.size());
+  if (nf > 0) {
+    for (int a = 0; a < nf; ++a) {
+      const int i = qp.free_index[static_cast<size_t>(a)];
+      double r = -qp.g[i];
+      for (int k = 0; k < qp.nv; ++k) {
+        if (qp.side[static_cast<size_t>(k)] != 0) r -= qp.H(i, k) * qp.y[k];
+      }
+      qp.rhs[a] = r;
+      for (int b = 0; b < nf; ++b) qp.Hff(a, b) = qp.H(i, qp.free_index[static_cast<size_t>(b)]);
+    }
+    // In place: H_FF is a principal block of a positive definite H, so positive definite too.
+    Eigen::Ref<MatrixX> block = qp.Hff.topLeftCorner(nf, nf);
+    Eigen::LLT<Eigen::Ref<MatrixX>> llt(block);
+    if (llt.info() != Eigen::Success) return false;
+    auto rhs = qp.rhs.head(nf);
+    llt.solveInPlace(rhs);
+    for (int a = 0; a < nf; ++a) {
+      const int i = qp.free_index[static_cast<size_t>(a)];
+      if (!(qp.rhs[a] >= qp.lo[i] && qp.rhs[a] <= qp.hi[i])) return false;
+      qp.y[i] = qp.rhs[a];
+    }
+  }
+  qp.grad.noalias() = qp.H * qp.y;
+  qp.grad += qp.g;
+  for (int i = 0; i < qp.nv; ++i) {
+    const signed char s = qp.side[static_cast<size_t>(i)];
+    if ((s < 0 && !(qp.grad[i] >= 0)) || (s > 0 && !(qp.grad[i] <= 0))) return false;
+  }
+  return OutputsWithinBounds(qp.y);
+}
+
+bool KoopmanMpc::OutputsWithinBounds(const VectorX& U) {
+  Qp& qp = *qp_;
+  if (qp.nc == 0) return true;
+  qp.cl.noalias() = qp.Phi_q * qp.z0;
+  qp.cl.noalias() += qp.Gamma_q * U;
+  return (qp.cl.array() >= qp.ylo.array()).all() && (qp.cl.array() <= qp.yhi.array()).all();
+}
 
 KoopmanMpc::KoopmanMpc(const KoopmanMpcParams& params, std::shared_ptr<const koopman::KoopmanModel> model,
                        double control_period, double t_final, const std::string& where)
@@ -196,7 +260,10 @@ KoopmanMpc::KoopmanMpc(const KoopmanMpcParams& params, std::shared_ptr<const koo
     qp.a_gamma = ToAlglib(qp.Gamma_q);
   }
   qp.x.resize(k.state_dim());
-  qp.U = qp.warm = VectorX::Zero(qp.nv);
+  qp.U = qp.warm = qp.y = qp.yu = qp.rhs = qp.grad = VectorX::Zero(qp.nv);
+  qp.side.assign(static_cast<size_t>(qp.nv), 0);
+  qp.free_index.reserve(static_cast<size_t>(qp.nv));
+  qp.Hff.resize(qp.nv, qp.nv);
   Condense();
   stats_.solve_seconds.reserve(static_cast<size_t>(std::ceil(t_final / period_)) + 2);
   stats_.solve_cpu_seconds.reserve(stats_.solve_seconds.capacity());
@@ -268,7 +335,8 @@ void KoopmanMpc::Condense() {
     }
   }
   qp.H = 0.5 * (qp.H + qp.H.transpose());
-  KOOPCTL_THROW_UNLESS(qp.H.llt().info() == Eigen::Success,
+  qp.llt.compute(qp.H);
+  KOOPCTL_THROW_UNLESS(qp.llt.info() == Eigen::Success,
                        where_ << ": the weights make the condensed QP singular; expected r > 0 or r_delta > 0 on every joint");
 
   // The solver: the Hessian is set here, once; each update sets the linear term, the starting
@@ -323,6 +391,9 @@ JointVec KoopmanMpc::Compute(const ControlInput& in) {
 void KoopmanMpc::Solve(const ControlInput& in) {
   Qp& qp = *qp_;
   const int m = qp.m, N = qp.N, ny = qp.ny;
+  // The whole update is timed: the lift and the linear term are part of what the period must hold.
+  const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = ThreadCpuSeconds();
   for (int i = 0; i < m; ++i) {
     qp.x[state_index_[static_cast<size_t>(i)]] = in.q[i];
     qp.x[state_index_[static_cast<size_t>(m + i)]] = in.dq[i];
@@ -330,7 +401,7 @@ void KoopmanMpc::Solve(const ControlInput& in) {
   qp.z0 = model_->Lift(qp.x);
   // The reference at t + j T_p, j = 1..N: previewed, or extrapolated from its derivatives.
   qp.ref.resize(N * ny);
-  JointVec rq(m), rdq(m);
+  JointVec rq(m), rdq(m);  // fixed capacity: on the stack
   for (int j = 0; j < N; ++j) {
     const double tau = (j + 1) * period_;
     if (in.preview) {
@@ -349,41 +420,76 @@ void KoopmanMpc::Solve(const ControlInput& in) {
   qp.warm.head(qp.nv - m) = qp.U.tail(qp.nv - m);
   qp.warm.tail(m) = qp.U.tail(m);
 
-  const auto start = std::chrono::steady_clock::now();
-  const double cpu_start = ThreadCpuSeconds();
-  ToAlglib(qp.g, &qp.a_b);
-  ToAlglib(qp.warm, &qp.a_x);
-  alglib::minqpsetlinearterm(qp.state, qp.a_b);
-  alglib::minqpsetstartingpoint(qp.state, qp.a_x);
-  if (qp.nc > 0) {
-    qp.cl = qp.ylo - qp.Phi_q * qp.z0;
-    qp.cu = qp.yhi - qp.Phi_q * qp.z0;
-    ToAlglib(qp.cl, &qp.a_cl);
-    ToAlglib(qp.cu, &qp.a_cu);
-    alglib::minqpsetlc2dense(qp.state, qp.a_gamma, qp.a_cl, qp.a_cu, qp.nc);
+  // The QP is convex: when its unconstrained optimum -H⁻¹ g meets every bound, it is the solution
+  // (the KKT conditions hold with all multipliers zero), exactly, and no solver needs to run.
+  qp.yu = qp.g;
+  qp.llt.solveInPlace(qp.yu);
+  qp.yu = -qp.yu;
+  const bool inside = (qp.yu.array() >= qp.lo.array()).all() && (qp.yu.array() <= qp.hi.array()).all();
+  bool settled = inside && OutputsWithinBounds(qp.yu);
+  if (settled) {
+    qp.y = qp.yu;
+    ++stats_.unconstrained;
   }
-  alglib::minqpoptimize(qp.state);
-  alglib::minqpresultsbuf(qp.state, qp.a_x, qp.report);
-  const double cpu_seconds = ThreadCpuSeconds() - cpu_start;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  const long its = static_cast<long>(qp.report.inneriterationscount + qp.report.outeriterationscount);
-  const int code = static_cast<int>(qp.report.terminationtype);
-  ++stats_.updates;
-  stats_.iterations_total += its;
-  stats_.iterations_max = std::max(stats_.iterations_max, its);
-  if (stats_.solve_seconds.size() < stats_.solve_seconds.capacity()) stats_.solve_seconds.push_back(seconds);
-  if (stats_.solve_cpu_seconds.size() < stats_.solve_cpu_seconds.capacity()) stats_.solve_cpu_seconds.push_back(cpu_seconds);
-  bool ok = code > 0 && code != 5;  // 5: the iteration limit
-  if (ok) {
-    for (int i = 0; i < qp.nv; ++i) qp.U[i] = qp.a_x[i];
-    ok = qp.U.allFinite();
+  // Else two guesses of the active set, each checked by the KKT conditions (TryActiveSet): the
+  // bounds the shifted previous plan holds (the constraints persist between updates), then those
+  // the unconstrained optimum violates.
+  if (!settled) {
+    bool held = false;
+    for (int i = 0; i < qp.nv; ++i) {
+      // minqp may return a held move a rounding error inside its bound (its scaled stopping test).
+      const double eps = 1e-9 * (1 + std::abs(qp.warm[i]));
+      qp.side[static_cast<size_t>(i)] = qp.warm[i] - qp.lo[i] <= eps ? -1 : qp.hi[i] - qp.warm[i] <= eps ? 1 : 0;
+      held = held || qp.side[static_cast<size_t>(i)] != 0;
+    }
+    settled = held && TryActiveSet();  // none held: the unconstrained optimum, already refused
+    if (!settled && !inside) {
+      for (int i = 0; i < qp.nv; ++i) {
+        qp.side[static_cast<size_t>(i)] = qp.yu[i] < qp.lo[i] ? -1 : qp.yu[i] > qp.hi[i] ? 1 : 0;
+      }
+      settled = TryActiveSet();
+    }
+    if (settled) ++stats_.active_set;
   }
+  long its = 0;
+  int code = 1;
+  if (settled) {
+    qp.U = qp.y;
+  } else {
+    ToAlglib(qp.g, &qp.a_b);
+    ToAlglib(qp.warm, &qp.a_x);
+    alglib::minqpsetlinearterm(qp.state, qp.a_b);
+    alglib::minqpsetstartingpoint(qp.state, qp.a_x);
+    if (qp.nc > 0) {
+      qp.cl.noalias() = qp.Phi_q * qp.z0;
+      qp.cu = qp.yhi - qp.cl;
+      qp.cl = qp.ylo - qp.cl;
+      ToAlglib(qp.cl, &qp.a_cl);
+      ToAlglib(qp.cu, &qp.a_cu);
+      alglib::minqpsetlc2dense(qp.state, qp.a_gamma, qp.a_cl, qp.a_cu, qp.nc);
+    }
+    alglib::minqpoptimize(qp.state);
+    alglib::minqpresultsbuf(qp.state, qp.a_x, qp.report);
+    its = static_cast<long>(qp.report.inneriterationscount + qp.report.outeriterationscount);
+    code = static_cast<int>(qp.report.terminationtype);
+    if (code > 0 && code != 5) {  // 5: the iteration limit
+      for (int i = 0; i < qp.nv; ++i) qp.U[i] = qp.a_x[i];
+    }
+  }
+  bool ok = code > 0 && code != 5 && qp.U.allFinite();
   if (!ok) {
     ++stats_.fallbacks;
     ++(code == 5 ? stats_.iteration_limit : stats_.solver_failures);
     qp.U = qp.warm;  // within the input bounds: the previous plan was
   }
+  const double cpu_seconds = ThreadCpuSeconds() - cpu_start;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  ++stats_.updates;
+  stats_.iterations_total += its;
+  stats_.iterations_max = std::max(stats_.iterations_max, its);
+  if (stats_.solve_seconds.size() < stats_.solve_seconds.capacity()) stats_.solve_seconds.push_back(seconds);
+  if (stats_.solve_cpu_seconds.size() < stats_.solve_cpu_seconds.capacity()) stats_.solve_cpu_seconds.push_back(cpu_seconds);
 }
 
 void KoopmanMpc::SetGain(const std::string& name, int joint, double value, const std::string& where) {
@@ -428,6 +534,8 @@ Json KoopmanMpc::RunReport() const {
   j["lifted_dim"] = qp.p;
   j["output_constraints"] = qp.nc;
   j["updates"] = stats_.updates;
+  j["unconstrained"] = stats_.unconstrained;
+  j["active_set"] = stats_.active_set;
   j["fallbacks"] = stats_.fallbacks;
   j["iteration_limit"] = stats_.iteration_limit;
   j["solver_failures"] = stats_.solver_failures;

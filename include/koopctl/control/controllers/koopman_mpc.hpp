@@ -15,14 +15,19 @@
 // and u_{-1} the input applied before. Condensed to the inputs (Y = Φ z_0 + Γ U) the QP is
 //   min ½ Uᵀ H U + gᵀ U,  H = Γᵀ Q̄ Γ + R̄ + Dᵀ R̄_Δ D  (constant: formed once, when built or a gain
 //   changes),  g = Γᵀ Q̄ (Φ z_0 - R̄ef) - [R_Δ u_{-1}; 0]   (per update: O(N_p m p) work),
-// whose size N_p m does not depend on the lift dimension p. ALGLIB's minqp solves it (QuickQP for
-// box constraints; DENSE-IPM once output bounds add general linear constraints), warm-started
-// from the previous solution shifted by one period (the IPM ignores the starting point). A solve that fails or reaches its iteration
-// limit falls back to that shifted solution (always within the input bounds), and is counted.
+// whose size N_p m does not depend on the lift dimension p. The QP is convex, so a point meeting
+// its KKT conditions is its solution, exactly; each update first tries such points in closed form
+// (Cholesky of H, factored once): the unconstrained optimum -H⁻¹ g when it meets every bound, else
+// the equality-constrained optimum of two guessed active sets (the bounds the shifted previous plan
+// holds; those the unconstrained optimum violates), accepted only when primal and dual feasible.
+// Otherwise ALGLIB's minqp solves it (QuickQP for box constraints; DENSE-IPM once output bounds add
+// general linear constraints), warm-started from the previous solution shifted by one period (the
+// IPM ignores the starting point). A solve that fails or reaches its iteration limit falls back to
+// that shifted solution (always within the input bounds), and is counted.
 //
-// Solve times are kept per update for RunReport(), on the steady clock (wall time) and on the
-// thread's CPU clock (what the solve costs when the core is not shared); they appear only under its
-// `timing` key.
+// The time of each whole update (lift, linear term, solve) is kept for RunReport(), on the steady
+// clock (wall time) and on the thread's CPU clock (what the update costs when the core is not
+// shared); they appear only under its `timing` key.
 
 #include <memory>
 #include <optional>
@@ -95,6 +100,8 @@ struct MpcStats {
   std::vector<double> solve_seconds;  ///< wall time of each update's solve (steady clock)
   std::vector<double> solve_cpu_seconds;  ///< the same on the thread's CPU clock: without preemption
   long updates = 0, fallbacks = 0, iteration_limit = 0, solver_failures = 0;
+  long unconstrained = 0;  ///< updates whose unconstrained optimum met every bound (no solver run)
+  long active_set = 0;     ///< updates settled by a guessed active set that met the KKT conditions (no solver run)
   long iterations_total = 0, iterations_max = 0;
 };
 
@@ -133,6 +140,8 @@ class KoopmanMpc final : public Controller {
   struct Qp;  // the condensed QP and the ALGLIB solver state (koopman_mpc.cpp)
   void Condense();  // (re)forms everything that depends on the weights only
   void Solve(const ControlInput& in);
+  bool TryActiveSet();  // the guessed active set's optimum, if it meets the KKT conditions
+  bool OutputsWithinBounds(const VectorX& U);  // true without output bounds
 
   KoopmanMpcParams params_;
   std::shared_ptr<const koopman::KoopmanModel> model_;
