@@ -60,7 +60,6 @@ Inputs CheckInputs(const ReproduceArgs& args) {
   KOOPCTL_THROW_UNLESS(!fs::exists(in.out) || fs::is_directory(in.out),
                        in.out.string() << ": --out exists and is not a folder");
   io::GuardOutputs({in.problem, in.mismatch, in.collect, in.identify, in.mpc, in.mismatch_mpc}, {in.out});
-  CheckMpcInputs(in.mpc, in.mismatch_mpc);
   RequireBlocks(in.problem, "controllers", kPaperControllers, NeedsAll(kPaperControllers));
   RequireBlocks(in.problem, "tuning", kTunedControllers, "the tuning study tunes pid, fosmc and kfosmc by their "
                                                          "tuning blocks");
@@ -78,6 +77,7 @@ Inputs CheckInputs(const ReproduceArgs& args) {
   KOOPCTL_THROW_UNLESS(collect.json.contains("collect"), in.collect.string() << ": collect: missing; the "
                                                                                 "identification study needs a collect block");
   koopman::IdentifyConfig::FromJson(ReadJsonFile(in.identify), in.identify.string());
+  CheckMpcInputs(in.mpc, in.mismatch_mpc);  // last: the paper's own inputs are reported first
   return in;
 }
 
