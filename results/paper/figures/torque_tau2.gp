@@ -11,7 +11,7 @@ set ylabel 'tau2 [N·m]'
 set grid
 set key below center horizontal Left reverse spacing 1.1 width 2
 set xrange [0:20]
-set yrange [-13.518003865584891:13.101811621106478]
+set yrange [-13.518003865550028:13.101811621104819]
 plot '../pid.csv' using 't':'tau2' with lines lw 2.6 lc rgb '#0072B2' title 'pid', \
      '../fosmc.csv' using 't':'tau2' with lines lw 2.2 lc rgb '#D55E00' title 'fosmc', \
      '../kfosmc.csv' using 't':'tau2' with lines lw 1.8 lc rgb '#009E73' title 'kfosmc', \
