@@ -3,6 +3,8 @@
 // the file read whole.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -17,8 +19,11 @@ namespace koopctl::io::trajectory_windows_test {
 
 namespace fs = std::filesystem;
 
+// A folder of this test's own: ctest runs each test as its own process, several at once.
 fs::path WriteTemp(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "koopctl_trajectory_windows_test";
+  const fs::path dir = fs::path(::testing::TempDir()) /
+                       ("koopctl_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                        "_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / name, std::ios::binary) << text;
   return dir / name;
