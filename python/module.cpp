@@ -20,6 +20,7 @@
 #include "koopctl/app/tune.hpp"
 #include "koopctl/core/csv.hpp"
 #include "koopctl/core/error.hpp"
+#include "koopctl/core/resources.hpp"
 #include "koopctl/io/data_table.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/io/trajectory.hpp"
@@ -293,6 +294,7 @@ PYBIND11_MODULE(_koopctl, m) {
   using namespace koopctl::python;
   m.doc() = "koopctl's C++ library (see the koopctl package for the documented API)";
   m.attr("__version__") = koopctl::kVersion;
+  koopctl::FixEigenBlocking();  // the CLI's bits on any CPU (core/resources.hpp)
   // The messages are the CLI's lines, word for word.
   py::register_exception<koopctl::InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<koopctl::RunError>(m, "RunError", PyExc_RuntimeError);

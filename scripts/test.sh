@@ -36,10 +36,11 @@ stage "sanitizer configure" env CC=clang CXX=clang++ cmake -S . -B build-asan -D
   -DKOOPCTL_TEST_PACKAGE=OFF -DKOOPCTL_BUILD_BENCHMARKS=OFF \
   -DCMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-}"
 stage "sanitizer build" cmake --build build-asan -j "$jobs"
-# The two tests that run the whole paper reproduction (twice, and once more with other gains) take
-# 430 s and 130 s under the sanitizers, most of this stage, and exercise no code that the smaller
-# simulate, identify and tune tests do not: they run in the Release stage above, not here.
+# The three tests that run the whole paper reproduction (twice; once more with other gains; once
+# against the committed results/paper) take 430 s, 130 s and about 300 s under the sanitizers,
+# most of this stage, and exercise no code that the smaller simulate, identify and tune tests do
+# not: they run in the Release stage above, not here.
 stage "sanitizer ctest" ctest --test-dir build-asan --output-on-failure -j "$jobs" \
-  -E '^app\.ReproduceTest\.(PaperStudyIsComputedConsistentAndRepeatable|PidGainsThatGiveHalfARadianMakeTheClaimHold)$'
+  -E '^app\.ReproduceTest\.(PaperStudyIsComputedConsistentAndRepeatable|PidGainsThatGiveHalfARadianMakeTheClaimHold|RegeneratedTreeMatchesTheCommittedOne)$'
 
 stage "fuzz" tests/fuzz/run.sh build-asan 30

@@ -13,8 +13,8 @@ endif()
 # the other cores around them, and have KOOPCTL_LONG_TEST_TIMEOUT.
 function(koopctl_add_test module)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "LONG" "")
-  add_executable(${module}_test ${arg_UNPARSED_ARGUMENTS})
-  target_link_libraries(${module}_test PRIVATE koopctl::koopctl GTest::gtest_main koopctl_warnings)
+  add_executable(${module}_test ${arg_UNPARSED_ARGUMENTS} ${PROJECT_SOURCE_DIR}/tests/test_main.cpp)
+  target_link_libraries(${module}_test PRIVATE koopctl::koopctl GTest::gtest koopctl_warnings)
   target_compile_definitions(${module}_test PRIVATE
     KOOPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KOOPCTL_BINARY="$<TARGET_FILE:koopctl_cli>")
   if(arg_LONG)

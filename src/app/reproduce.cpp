@@ -1,6 +1,7 @@
 #include "koopctl/app/reproduce.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <limits>
@@ -59,6 +60,15 @@ Inputs CheckInputs(const ReproduceArgs& args) {
             Beside(args.problem, {}, "payload_mismatch_mpc.json"), "acceleration"};
   KOOPCTL_THROW_UNLESS(!fs::exists(in.out) || fs::is_directory(in.out),
                        in.out.string() << ": --out exists and is not a folder");
+  if (!args.compare.empty()) {
+    KOOPCTL_THROW_UNLESS(fs::is_directory(args.compare),
+                         args.compare.string() << ": --compare: expected the folder of a committed reproduction");
+    KOOPCTL_THROW_UNLESS(fs::weakly_canonical(args.compare) != fs::weakly_canonical(in.out),
+                         args.compare.string() << ": --compare is the --out folder; regenerate into another one");
+    const Tolerance& t = args.tolerance;
+    KOOPCTL_THROW_UNLESS(t.rtol >= 0 && t.atol >= 0 && std::isfinite(t.rtol) && std::isfinite(t.atol),
+                         "--rtol, --atol: expected finite tolerances >= 0");
+  }
   io::GuardOutputs({in.problem, in.mismatch, in.collect, in.identify, in.mpc, in.mismatch_mpc}, {in.out});
   RequireBlocks(in.problem, "controllers", kPaperControllers, NeedsAll(kPaperControllers));
   RequireBlocks(in.problem, "tuning", kTunedControllers, "the tuning study tunes pid, fosmc and kfosmc by their "
@@ -177,6 +187,16 @@ std::string FiguresIndex(const Json& figures) {
   return md.str();
 }
 
+// 13. The regenerated tree against the committed one.
+void CompareWithCommitted(const ReproduceArgs& args) {
+  const TreeComparison c = CompareTrees(args.compare, args.out, args.tolerance);
+  const std::string summary = args.out.string() + " against " + args.compare.string() + ": " +
+                              Summary(c, args.tolerance);
+  std::cout << "\n## Compared with " << args.compare.string() << "\n\n" << summary << "\n";
+  for (const std::string& d : c.differences) std::cout << "- " << d << "\n";
+  if (!c.ok()) throw RunError("reproduce --compare: " + summary + " (first: " + c.differences.front() + ")");
+}
+
 }  // namespace
 
 Json Reproduce(const ReproduceArgs& args) {
@@ -208,6 +228,7 @@ Json Reproduce(const ReproduceArgs& args) {
   summary.Add(in.out / "figures" / "figures.md", FiguresIndex(r.figures));
   summary.Commit();
   std::cout << md;
+  if (!args.compare.empty()) CompareWithCommitted(args);  // 13.
   return out;
 }
 

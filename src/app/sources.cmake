@@ -1,6 +1,7 @@
 target_sources(koopctl PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/claims.cpp
   ${CMAKE_CURRENT_LIST_DIR}/collect.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/compare.cpp
   ${CMAKE_CURRENT_LIST_DIR}/guard.cpp
   ${CMAKE_CURRENT_LIST_DIR}/identify.cpp
   ${CMAKE_CURRENT_LIST_DIR}/plot.cpp

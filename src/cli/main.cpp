@@ -19,6 +19,7 @@
 #include "koopctl/core/config.hpp"
 #include "koopctl/core/dist.hpp"
 #include "koopctl/core/error.hpp"
+#include "koopctl/core/resources.hpp"
 #include "koopctl/version.hpp"
 
 namespace {
@@ -104,6 +105,10 @@ int Main(int argc, char** argv) {
   rep->add_option("--tuning-budget", reproduce.tuning_budget, "Evaluations per controller in the tuning study")
       ->check(CLI::Range(1L, 100000000L))
       ->capture_default_str();
+  rep->add_option("--compare", reproduce.compare,
+                  "Then compare --out with this committed reproduction (e.g. results/paper); exit 1 if they differ");
+  rep->add_option("--rtol", reproduce.tolerance.rtol, "--compare: relative tolerance on numbers")->capture_default_str();
+  rep->add_option("--atol", reproduce.tolerance.atol, "--compare: absolute tolerance on numbers")->capture_default_str();
   koopctl::app::PlotArgs plot;
   auto* plt = app.add_subcommand("plot", "Draw the paper's figures (gnuplot) from a simulate report");
   plt->add_option("report", plot.report, "Report file (report.json)")->required();
@@ -220,6 +225,7 @@ int Main(int argc, char** argv) {
 }
 
 int main(int argc, char** argv) {
+  koopctl::FixEigenBlocking();  // the same bits on any CPU (core/resources.hpp)
   const koopctl::dist::Session session(&argc, &argv);
   const int status = Main(argc, argv);
   // A rank that fails alone outside a checked region (dist::Checked) ends every rank: the others

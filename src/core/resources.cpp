@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <Eigen/Core>
+
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -60,6 +62,13 @@ void CheckMemory(double bytes, const std::string& where, const std::string& what
                       << (std::isfinite(bytes) ? FormatBytes(bytes) : std::string("more than can be counted"))
                       << ", more than the memory budget of " << FormatBytes(budget.bytes) << " ("
                       << budget.origin << ")");
+}
+
+void FixEigenBlocking() {
+  // The sizes of the machine the committed results were made on: blocks of the same depth, so
+  // the same bits as before this was fixed.
+  constexpr std::ptrdiff_t kL1 = 48 * 1024, kL2 = 1024 * 1024, kL3 = 32 * 1024 * 1024;
+  Eigen::setCpuCacheSizes(kL1, kL2, kL3);
 }
 
 }  // namespace koopctl

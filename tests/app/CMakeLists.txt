@@ -1,5 +1,6 @@
 koopctl_add_test(app LONG "ReproduceTest.*:KillTest.*"
   ${CMAKE_CURRENT_SOURCE_DIR}/claims_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/control_fit_cli_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/hardening_cli_test.cpp

@@ -22,11 +22,14 @@
 //     surfaces, mismatch tracking, energy, Koopman eigenvalues, a held-out prediction, the tuning
 //     study's convergence), indexed in DIR/figures/figures.md.
 // 12. DIR/reproduction.json and DIR/claims.md (also printed to stdout).
+// 13. With `compare`: DIR against that committed tree (compare.hpp); the summary and every
+//     difference go to stdout, and differences beyond the tolerance are a RunError (exit 1).
 // Steps 2-9 compute in memory; their files are written together after step 9. The same inputs
 // give the same bytes, at any thread count (no timings are written).
 
 #include <filesystem>
 
+#include "koopctl/app/compare.hpp"
 #include "koopctl/core/config.hpp"
 
 namespace koopctl::app {
@@ -40,6 +43,9 @@ struct ReproduceArgs {
   std::filesystem::path mismatch, collect, identify;
   /// Evaluations per controller in the tuning study (step 9).
   long tuning_budget = kDefaultTuningBudget;
+  /// Empty: no comparison. Else a committed tree (e.g. results/paper), not `out` itself.
+  std::filesystem::path compare;
+  Tolerance tolerance;
 };
 
 /// Returns the reproduction JSON (also written to out/reproduction.json).

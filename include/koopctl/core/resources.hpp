@@ -32,4 +32,13 @@ void CheckMemory(double bytes, const std::string& where, const std::string& what
 /// "1.5 GiB", "640 MiB", "12 KiB", "100 B".
 std::string FormatBytes(double bytes);
 
+/// Eigen cuts its matrix products (GEMM, the Gram's rank updates) into blocks sized from the CPU's
+/// cache sizes, which it reads with CPUID at run time. The depth of a block sets the order in
+/// which a long dot product is summed, so the same binary gives other last bits on a CPU with
+/// another L1 or L2 size, and an ill-conditioned fit turns those into 1e-10 relative differences
+/// in a model (docs/reproducibility.md). This fixes the sizes Eigen assumes (48 KiB, 1 MiB,
+/// 32 MiB), whatever the CPU. The CLI and the Python module call it at start; a C++ program that
+/// needs the CLI's bits calls it once before its first product.
+void FixEigenBlocking();
+
 }  // namespace koopctl
