@@ -37,14 +37,16 @@ inline std::string ReadText(const std::filesystem::path& path) {
   return s.str();
 }
 
-/// `args` is appended to the binary's path as it is (quote paths with spaces yourself).
-inline CliResult RunCli(const std::string& args) {
+/// `args` is appended to the binary's path as it is (quote paths with spaces yourself). With `cwd`,
+/// the command runs in that folder, as a user who gives relative paths.
+inline CliResult RunCli(const std::string& args, const std::filesystem::path& cwd = {}) {
   // One file per process and call: ctest runs test cases in parallel processes.
   static int calls = 0;
   const auto err_file = std::filesystem::temp_directory_path() /
                         ("koopctl_test_stderr_" + std::to_string(::getpid()) + "_" +
                          std::to_string(calls++) + ".txt");
-  const std::string command = std::string(KOOPCTL_BINARY) + " " + args + " 2>" + err_file.string();
+  const std::string command = (cwd.empty() ? "" : "cd '" + cwd.string() + "' && ") + std::string(KOOPCTL_BINARY) + " " +
+                              args + " 2>" + err_file.string();
   const int raw = std::system(command.c_str());
   CliResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

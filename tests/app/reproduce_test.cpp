@@ -281,21 +281,26 @@ TEST(ReproduceTest, AProblemWithoutThePapersControllersWritesNothing) {
 // Issue 20, item 3: the committed results/paper is what the reproduction computes today, within
 // `--compare`'s default tolerance (docs/reproducibility.md; on this machine type, the same bytes).
 TEST(ReproduceTest, RegeneratedTreeMatchesTheCommittedOne) {
-  const fs::path committed = SourcePath("results/paper"), out = ScratchDir("reproduce_compare") / "paper";
-  const auto r = RunCli("reproduce --out " + out.string() + " --compare " + committed.string() + " > " +
-                        (out.parent_path() / "stdout.txt").string());
+  // From the source folder with its relative paths, as scripts/reproduce.sh runs it: the outputs
+  // record the problem's path as given.
+  const fs::path out = ScratchDir("reproduce_compare") / "paper";
+  const auto r = RunCli("reproduce --out " + out.string() + " --compare results/paper > " +
+                            (out.parent_path() / "stdout.txt").string(),
+                        KOOPCTL_SOURCE_DIR);
   const std::string printed = ReadText(out.parent_path() / "stdout.txt");
   EXPECT_EQ(r.status, 0) << r.err << printed.substr(std::min(printed.size(), printed.find("## Compared with")));
   EXPECT_NE(printed.find(" 0 differ"), std::string::npos);
 
   // --compare must name a folder that is not the output itself; refused before anything runs.
   const fs::path itself = ScratchDir("reproduce_compare_itself");
-  const auto same = RunCli("reproduce --out " + itself.string() + " --compare " + itself.string());
+  const auto same = RunCli("reproduce --problem " + kPaper + " --out " + itself.string() + " --compare " +
+                           itself.string());
   EXPECT_EQ(same.status, 2);
   EXPECT_NE(same.err.find("--compare is the --out folder"), std::string::npos) << same.err;
   const fs::path fresh = ScratchDir("reproduce_compare_bad") / "out";
-  testing::ExpectBadInput(RunCli("reproduce --out " + fresh.string() + " --compare " + (fresh.parent_path() / "none").string()),
-                          "--compare: expected the folder of a committed reproduction", fresh);
+  const auto missing = RunCli("reproduce --problem " + kPaper + " --out " + fresh.string() + " --compare " +
+                              (fresh.parent_path() / "none").string());
+  testing::ExpectBadInput(missing, "--compare: expected the folder of a committed reproduction", fresh);
 }
 
 }  // namespace

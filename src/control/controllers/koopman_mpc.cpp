@@ -389,11 +389,34 @@ JointVec KoopmanMpc::Compute(const ControlInput& in) {
 }
 
 void KoopmanMpc::Solve(const ControlInput& in) {
-  Qp& qp = *qp_;
-  const int m = qp.m, N = qp.N, ny = qp.ny;
   // The whole update is timed: the lift and the linear term are part of what the period must hold.
   const auto start = std::chrono::steady_clock::now();
   const double cpu_start = ThreadCpuSeconds();
+  SetLinearTerm(in);
+  long its = 0;
+  int code = 1;
+  if (SettleByKkt()) qp_->U = qp_->y;
+  else SolveWithMinqp(&its, &code);
+  Qp& qp = *qp_;
+  const bool ok = code > 0 && code != 5 && qp.U.allFinite();  // 5: the iteration limit
+  if (!ok) {
+    ++stats_.fallbacks;
+    ++(code == 5 ? stats_.iteration_limit : stats_.solver_failures);
+    qp.U = qp.warm;  // within the input bounds: the previous plan was
+  }
+  const double cpu_seconds = ThreadCpuSeconds() - cpu_start;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  ++stats_.updates;
+  stats_.iterations_total += its;
+  stats_.iterations_max = std::max(stats_.iterations_max, its);
+  if (stats_.solve_seconds.size() < stats_.solve_seconds.capacity()) stats_.solve_seconds.push_back(seconds);
+  if (stats_.solve_cpu_seconds.size() < stats_.solve_cpu_seconds.capacity()) stats_.solve_cpu_seconds.push_back(cpu_seconds);
+}
+
+void KoopmanMpc::SetLinearTerm(const ControlInput& in) {
+  Qp& qp = *qp_;
+  const int m = qp.m, N = qp.N, ny = qp.ny;
   for (int i = 0; i < m; ++i) {
     qp.x[state_index_[static_cast<size_t>(i)]] = in.q[i];
     qp.x[state_index_[static_cast<size_t>(m + i)]] = in.dq[i];
@@ -419,77 +442,63 @@ void KoopmanMpc::Solve(const ControlInput& in) {
   // Warm start: the previous plan shifted by one period, its last move repeated.
   qp.warm.head(qp.nv - m) = qp.U.tail(qp.nv - m);
   qp.warm.tail(m) = qp.U.tail(m);
+}
 
+bool KoopmanMpc::SettleByKkt() {
+  Qp& qp = *qp_;
   // The QP is convex: when its unconstrained optimum -H⁻¹ g meets every bound, it is the solution
   // (the KKT conditions hold with all multipliers zero), exactly, and no solver needs to run.
   qp.yu = qp.g;
   qp.llt.solveInPlace(qp.yu);
   qp.yu = -qp.yu;
   const bool inside = (qp.yu.array() >= qp.lo.array()).all() && (qp.yu.array() <= qp.hi.array()).all();
-  bool settled = inside && OutputsWithinBounds(qp.yu);
-  if (settled) {
+  if (inside && OutputsWithinBounds(qp.yu)) {
     qp.y = qp.yu;
     ++stats_.unconstrained;
+    return true;
   }
   // Else two guesses of the active set, each checked by the KKT conditions (TryActiveSet): the
   // bounds the shifted previous plan holds (the constraints persist between updates), then those
   // the unconstrained optimum violates.
-  if (!settled) {
-    bool held = false;
+  bool held = false;
+  for (int i = 0; i < qp.nv; ++i) {
+    // minqp may return a held move a rounding error inside its bound (its scaled stopping test).
+    const double eps = 1e-9 * (1 + std::abs(qp.warm[i]));
+    qp.side[static_cast<size_t>(i)] = qp.warm[i] - qp.lo[i] <= eps ? -1 : qp.hi[i] - qp.warm[i] <= eps ? 1 : 0;
+    held = held || qp.side[static_cast<size_t>(i)] != 0;
+  }
+  bool settled = held && TryActiveSet();  // none held: the unconstrained optimum, already refused
+  if (!settled && !inside) {
     for (int i = 0; i < qp.nv; ++i) {
-      // minqp may return a held move a rounding error inside its bound (its scaled stopping test).
-      const double eps = 1e-9 * (1 + std::abs(qp.warm[i]));
-      qp.side[static_cast<size_t>(i)] = qp.warm[i] - qp.lo[i] <= eps ? -1 : qp.hi[i] - qp.warm[i] <= eps ? 1 : 0;
-      held = held || qp.side[static_cast<size_t>(i)] != 0;
+      qp.side[static_cast<size_t>(i)] = qp.yu[i] < qp.lo[i] ? -1 : qp.yu[i] > qp.hi[i] ? 1 : 0;
     }
-    settled = held && TryActiveSet();  // none held: the unconstrained optimum, already refused
-    if (!settled && !inside) {
-      for (int i = 0; i < qp.nv; ++i) {
-        qp.side[static_cast<size_t>(i)] = qp.yu[i] < qp.lo[i] ? -1 : qp.yu[i] > qp.hi[i] ? 1 : 0;
-      }
-      settled = TryActiveSet();
-    }
-    if (settled) ++stats_.active_set;
+    settled = TryActiveSet();
   }
-  long its = 0;
-  int code = 1;
-  if (settled) {
-    qp.U = qp.y;
-  } else {
-    ToAlglib(qp.g, &qp.a_b);
-    ToAlglib(qp.warm, &qp.a_x);
-    alglib::minqpsetlinearterm(qp.state, qp.a_b);
-    alglib::minqpsetstartingpoint(qp.state, qp.a_x);
-    if (qp.nc > 0) {
-      qp.cl.noalias() = qp.Phi_q * qp.z0;
-      qp.cu = qp.yhi - qp.cl;
-      qp.cl = qp.ylo - qp.cl;
-      ToAlglib(qp.cl, &qp.a_cl);
-      ToAlglib(qp.cu, &qp.a_cu);
-      alglib::minqpsetlc2dense(qp.state, qp.a_gamma, qp.a_cl, qp.a_cu, qp.nc);
-    }
-    alglib::minqpoptimize(qp.state);
-    alglib::minqpresultsbuf(qp.state, qp.a_x, qp.report);
-    its = static_cast<long>(qp.report.inneriterationscount + qp.report.outeriterationscount);
-    code = static_cast<int>(qp.report.terminationtype);
-    if (code > 0 && code != 5) {  // 5: the iteration limit
-      for (int i = 0; i < qp.nv; ++i) qp.U[i] = qp.a_x[i];
-    }
-  }
-  bool ok = code > 0 && code != 5 && qp.U.allFinite();
-  if (!ok) {
-    ++stats_.fallbacks;
-    ++(code == 5 ? stats_.iteration_limit : stats_.solver_failures);
-    qp.U = qp.warm;  // within the input bounds: the previous plan was
-  }
-  const double cpu_seconds = ThreadCpuSeconds() - cpu_start;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (settled) ++stats_.active_set;
+  return settled;
+}
 
-  ++stats_.updates;
-  stats_.iterations_total += its;
-  stats_.iterations_max = std::max(stats_.iterations_max, its);
-  if (stats_.solve_seconds.size() < stats_.solve_seconds.capacity()) stats_.solve_seconds.push_back(seconds);
-  if (stats_.solve_cpu_seconds.size() < stats_.solve_cpu_seconds.capacity()) stats_.solve_cpu_seconds.push_back(cpu_seconds);
+void KoopmanMpc::SolveWithMinqp(long* its, int* code) {
+  Qp& qp = *qp_;
+  ToAlglib(qp.g, &qp.a_b);
+  ToAlglib(qp.warm, &qp.a_x);
+  alglib::minqpsetlinearterm(qp.state, qp.a_b);
+  alglib::minqpsetstartingpoint(qp.state, qp.a_x);
+  if (qp.nc > 0) {
+    qp.cl.noalias() = qp.Phi_q * qp.z0;
+    qp.cu = qp.yhi - qp.cl;
+    qp.cl = qp.ylo - qp.cl;
+    ToAlglib(qp.cl, &qp.a_cl);
+    ToAlglib(qp.cu, &qp.a_cu);
+    alglib::minqpsetlc2dense(qp.state, qp.a_gamma, qp.a_cl, qp.a_cu, qp.nc);
+  }
+  alglib::minqpoptimize(qp.state);
+  alglib::minqpresultsbuf(qp.state, qp.a_x, qp.report);
+  *its = static_cast<long>(qp.report.inneriterationscount + qp.report.outeriterationscount);
+  *code = static_cast<int>(qp.report.terminationtype);
+  if (*code > 0 && *code != 5) {  // 5: the iteration limit
+    for (int i = 0; i < qp.nv; ++i) qp.U[i] = qp.a_x[i];
+  }
 }
 
 void KoopmanMpc::SetGain(const std::string& name, int joint, double value, const std::string& where) {

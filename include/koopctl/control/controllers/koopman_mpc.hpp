@@ -139,7 +139,10 @@ class KoopmanMpc final : public Controller {
  private:
   struct Qp;  // the condensed QP and the ALGLIB solver state (koopman_mpc.cpp)
   void Condense();  // (re)forms everything that depends on the weights only
-  void Solve(const ControlInput& in);
+  void Solve(const ControlInput& in);  // one update: the steps below, timed
+  void SetLinearTerm(const ControlInput& in);  // the lift, the reference over the horizon, g, the warm start
+  bool SettleByKkt();  // the closed form or a guessed active set, when the KKT conditions hold
+  void SolveWithMinqp(long* its, int* code);  // ALGLIB's minqp from the warm start
   bool TryActiveSet();  // the guessed active set's optimum, if it meets the KKT conditions
   bool OutputsWithinBounds(const VectorX& U);  // true without output bounds
 
