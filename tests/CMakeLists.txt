@@ -33,16 +33,6 @@ foreach(module IN LISTS KOOPCTL_MODULES ITEMS cli)
   endif()
 endforeach()
 
-# Compiled alone in unity builds (see the top-level CMakeLists.txt): file-local names that another
-# test file of the same executable defines too.
-foreach(file IN ITEMS control/gains_test.cpp io/output_test.cpp tune/evaluator_test.cpp tune/tune_test.cpp
-                      app/robust_cli_test.cpp app/plot_test.cpp app/reproduce_test.cpp app/hardening_cli_test.cpp
-                      core/hardening_test.cpp koopman/control_fit_test.cpp model/urdf_errors_test.cpp
-                      model/urdf_newton_euler_test.cpp model/plant_contract_test.cpp)
-  get_filename_component(dir ${file} DIRECTORY)
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/${file}
-    DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-endforeach()
 
 # Off in builds whose flags a plain downstream project cannot link against (sanitizers).
 option(KOOPCTL_TEST_PACKAGE "Test the installed CMake package with a downstream project" ON)

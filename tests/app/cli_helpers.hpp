@@ -73,4 +73,12 @@ inline std::string SourcePath(const std::string& relative) {
   return std::string(KOOPCTL_SOURCE_DIR) + "/" + relative;
 }
 
+inline const std::string kPaper = SourcePath("problems/paper_2dof.json");
+
+/// Writes `text` to `path` as it is, creating its folder.
+inline void Write(const std::filesystem::path& path, const std::string& text) {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
 }  // namespace koopctl::testing

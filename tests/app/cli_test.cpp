@@ -17,7 +17,7 @@ using testing::RunCli;
 using testing::ScratchDir;
 using testing::SourcePath;
 
-const std::string kPaper = SourcePath("problems/paper_2dof.json");
+using testing::kPaper;
 
 TEST(CliSimulateTest, WritesTheReportAndTrajectoryContracts) {
   const auto dir = ScratchDir("simulate");

@@ -20,10 +20,7 @@ using koopctl::testing::ScratchDir;
 
 const fs::path kCommitted = fs::path(KOOPCTL_SOURCE_DIR) / "results" / "paper";
 
-void Write(const fs::path& file, const std::string& text) {
-  fs::create_directories(file.parent_path());
-  std::ofstream(file, std::ios::binary) << text;
-}
+using testing::Write;
 
 // A copy of results/paper whose `file` has `from` replaced by `to` (once).
 fs::path EditedCopy(const std::string& name, const std::string& file, const std::string& from, const std::string& to) {

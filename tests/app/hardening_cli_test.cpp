@@ -14,7 +14,7 @@ namespace koopctl {
 namespace {
 namespace fs = std::filesystem;
 
-const std::string kRoot = testing::SourcePath("tests/malformed");
+const std::string kCorpus = testing::SourcePath("tests/malformed");
 
 /// As testing::RunCli, killed after 20 s: a command that waits on a FIFO fails instead of hanging.
 /// (RunCli runs `koopctl ARGS` through the shell; here its first command is a harmless --version.)
@@ -35,10 +35,10 @@ TEST(HardeningCliTest, AFifoIsNamedAsOneInsteadOfReadForever) {
   const fs::path fifo = dir / "pipe";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const std::string f = fifo.string(), out = (dir / "out").string();
-  ExpectRefused(RunBounded("identify " + f + " --config " + kRoot + "/valid/ident.json --out " + out + ".json"), f + ": is a FIFO");
-  ExpectRefused(RunBounded("identify " + kRoot + "/valid/data.csv --config " + f + " --out " + out + ".json"), f + ": is a FIFO");
+  ExpectRefused(RunBounded("identify " + f + " --config " + kCorpus + "/valid/ident.json --out " + out + ".json"), f + ": is a FIFO");
+  ExpectRefused(RunBounded("identify " + kCorpus + "/valid/data.csv --config " + f + " --out " + out + ".json"), f + ": is a FIFO");
   ExpectRefused(RunBounded("simulate " + f + " --out " + out), f + ": is a FIFO");
-  ExpectRefused(RunBounded("validate " + f + " " + kRoot + "/valid/data.csv --out " + out + ".json"), f + ": is a FIFO");
+  ExpectRefused(RunBounded("validate " + f + " " + kCorpus + "/valid/data.csv --out " + out + ".json"), f + ": is a FIFO");
   EXPECT_FALSE(fs::exists(out)) << out;
   EXPECT_FALSE(fs::exists(out + ".json"));
   fs::remove_all(dir);
@@ -47,7 +47,7 @@ TEST(HardeningCliTest, AFifoIsNamedAsOneInsteadOfReadForever) {
 // A controller named twice once made the failed run delete the previous report.json.
 TEST(HardeningCliTest, AFailedRunKeepsThePreviousOutputsWhole) {
   const fs::path dir = testing::ScratchDir("hardening_keep");
-  const std::string problem = kRoot + "/problem/collect_seed_negative.json", out = (dir / "out").string();
+  const std::string problem = kCorpus + "/problem/collect_seed_negative.json", out = (dir / "out").string();
   ASSERT_EQ(testing::RunCli("simulate " + problem + " --controllers pid --out " + out).status, 0);
   const std::string report = testing::ReadText(dir / "out" / "report.json");
   const std::string csv = testing::ReadText(dir / "out" / "pid.csv");
@@ -65,8 +65,8 @@ TEST(HardeningCliTest, AFailedRunKeepsThePreviousOutputsWhole) {
 // Outputs that would land on an input are refused before anything is read or written.
 TEST(HardeningCliTest, InputsStayUnchangedWhenAnOutputWouldReplaceThem) {
   const fs::path dir = testing::ScratchDir("hardening_inputs");
-  fs::copy_file(kRoot + "/valid/data.csv", dir / "data.csv");
-  fs::copy_file(kRoot + "/valid/ident.json", dir / "ident.json");
+  fs::copy_file(kCorpus + "/valid/data.csv", dir / "data.csv");
+  fs::copy_file(kCorpus + "/valid/ident.json", dir / "ident.json");
   const std::string data = testing::ReadText(dir / "data.csv"), ident = testing::ReadText(dir / "ident.json");
   const std::string d = (dir / "data.csv").string(), c = (dir / "ident.json").string();
   // The sidecar of --lifted (ident.json) is the config; --lifted is the data; --out is --lifted.
@@ -89,7 +89,7 @@ TEST(HardeningCliTest, InputsStayUnchangedWhenAnOutputWouldReplaceThem) {
 // Seeds are read exactly: 2^64 - 1 reaches the data and its sidecar unwrapped.
 TEST(HardeningCliTest, ASeedOfSixtyFourBitsIsRecordedExactly) {
   const fs::path dir = testing::ScratchDir("hardening_seed");
-  const std::string problem = kRoot + "/problem/collect_seed_negative.json";
+  const std::string problem = kCorpus + "/problem/collect_seed_negative.json";
   const auto collect = [&](const std::string& seed, const std::string& name) {
     const std::string out = (dir / name).string();
     EXPECT_EQ(testing::RunCli("collect " + problem + " --set collect.seed=" + seed + " --out " + out).status, 0);

@@ -16,7 +16,7 @@ using testing::RunCli;
 using testing::ScratchDir;
 using testing::SourcePath;
 
-void Write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+using testing::Write;
 
 void ExpectRefused(const testing::CliResult& r, const std::string& named) {
   EXPECT_EQ(r.status, 2) << r.err;

@@ -21,7 +21,7 @@ using testing::RunCli;
 using testing::ScratchDir;
 using testing::SourcePath;
 
-const std::string kPaper = SourcePath("problems/paper_2dof.json");
+using testing::kPaper;
 const std::vector<std::string> kArmFigures{"tracking_q1", "tracking_q2", "error_q1",    "error_q2",
                                            "velocity_dq1", "velocity_dq2", "torque_tau1", "torque_tau2"};
 
@@ -34,7 +34,7 @@ fs::path Simulate(const std::string& name, const std::string& options) {
   return dir;
 }
 
-void Write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+using testing::Write;
 
 TEST(CliPlotTest, WritesEveryFigureAsPngWithItsScript) {
   const fs::path sim = Simulate("pid_fosmc", "--controllers pid,fosmc");

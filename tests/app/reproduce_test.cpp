@@ -21,7 +21,7 @@ using testing::RunCli;
 using testing::ScratchDir;
 using testing::SourcePath;
 
-const std::string kPaper = SourcePath("problems/paper_2dof.json");
+using testing::kPaper;
 
 Json ReadJson(const fs::path& path) { return Json::parse(ReadText(path)); }
 
@@ -68,7 +68,9 @@ void ExpectTuningStudy(const fs::path& dir, const Json& study, long budget) {
     // than the paper's gains when those are feasible too (the best feasible point is kept).
     EXPECT_TRUE(c["tuned"]["feasible"].get<bool>()) << name;
     for (int j = 0; j < 2; ++j) EXPECT_LE(c["tuned"]["saturation_time"][j].get<double>(), 0.02) << name;
-    if (c["paper"]["feasible"].get<bool>()) EXPECT_LE(c["tuned_over_paper"].get<double>(), 1.0) << name;
+    if (c["paper"]["feasible"].get<bool>()) {
+      EXPECT_LE(c["tuned_over_paper"].get<double>(), 1.0) << name;
+    }
     // The nominal tuned run tune wrote has the same clipping as the summary reports.
     const Json report = ReadJson(dir / "tuning" / name / "report.json");
     EXPECT_EQ(report["runs"][0]["metrics"]["saturation_time"], c["tuned"]["saturation_time"]) << name;

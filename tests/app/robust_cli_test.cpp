@@ -22,9 +22,9 @@ using testing::RunCli;
 using testing::ScratchDir;
 using testing::SourcePath;
 
-const std::string kPaper = SourcePath("problems/paper_2dof.json");
+using testing::kPaper;
 
-void Write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+using testing::Write;
 
 const char* kSmallProblem = R"({"plant": {"type": "two_link_arm", "m1": %M1%}, "initial_state": {"q": [0, 0]},
   "reference": {"type": "constant", "value": [0, 0]},

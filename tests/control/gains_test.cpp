@@ -14,7 +14,7 @@
 namespace koopctl::control {
 namespace {
 
-ControllerContext Context() {
+ControllerContext GainsContext() {
   ControllerContext c;
   c.plant = std::make_shared<model::TwoLinkArm>();
   c.control_period = 1e-3;
@@ -22,9 +22,9 @@ ControllerContext Context() {
   return c;
 }
 
-std::unique_ptr<Controller> Make(const Json& spec) {
+std::unique_ptr<Controller> MakeFromJson(const Json& spec) {
   ConfigNode node(spec, "p.json", "controllers.c");
-  return MakeController(node, Context());
+  return MakeController(node, GainsContext());
 }
 
 // A discrete double integrator as a Koopman model file (identity lift), for KFOSMC.
@@ -85,8 +85,8 @@ TEST(Gains, SetGainEqualsBuildingWithTheValue) {
       {kfosmc, "regularization", -1, 1e-3, with(kfosmc, "regularization", 1e-3)},
   };
   for (const Case& c : cases) {
-    auto retuned = Make(c.base);
-    auto direct = Make(c.direct);
+    auto retuned = MakeFromJson(c.base);
+    auto direct = MakeFromJson(c.direct);
     const std::vector<Vec2> before = Torques(*retuned);
     retuned->SetGain(c.gain, c.joint, c.value, "p.json: controllers.c");
     const std::vector<Vec2> after = Torques(*retuned), expected = Torques(*direct);
@@ -99,7 +99,7 @@ TEST(Gains, SetGainEqualsBuildingWithTheValue) {
 }
 
 TEST(Gains, BadNamesAndValuesAreRefusedAndChangeNothing) {
-  auto pid = Make({{"type", "pid"}});
+  auto pid = MakeFromJson({{"type", "pid"}});
   EXPECT_EQ(pid->GainNames(), (std::vector<std::string>{"kp", "ki", "kd"}));
   const std::vector<Vec2> before = Torques(*pid);
   const auto message = [&](Controller& c, const std::string& name, int joint, double value) {
@@ -116,11 +116,11 @@ TEST(Gains, BadNamesAndValuesAreRefusedAndChangeNothing) {
   EXPECT_NE(message(*pid, "kp", 0, -1).find("controllers.c.kp[0]: expected a finite value >= 0, got -1"), std::string::npos);
   EXPECT_EQ(Torques(*pid), before);  // the refused value did not stick
 
-  auto fosmc = Make({{"type", "fosmc"}});
+  auto fosmc = MakeFromJson({{"type", "fosmc"}});
   EXPECT_NE(message(*fosmc, "mu", -1, 1.5).find("controllers.c.mu: expected a value in (0, 1), got 1.5"), std::string::npos);
   EXPECT_NE(message(*fosmc, "mu", 1, 0.5).find("one order for every joint"), std::string::npos);
   EXPECT_NE(message(*fosmc, "kr", -1, 0).find("controllers.c.kr[0]: expected a finite value > 0"), std::string::npos);
-  auto none = Make({{"type", "none"}});
+  auto none = MakeFromJson({{"type", "none"}});
   EXPECT_NE(message(*none, "kp", -1, 1).find("gains: none"), std::string::npos);
 }
 

@@ -19,7 +19,7 @@ namespace koopctl {
 namespace {
 namespace fs = std::filesystem;
 
-std::string ErrorOf(const std::function<void()>& f) {
+std::string InputErrorOf(const std::function<void()>& f) {
   try {
     f();
   } catch (const InputError& e) {
@@ -49,7 +49,7 @@ TEST(EchoTest, CutsLongInputWithItsLengthAndEscapesControlCharacters) {
 }
 
 TEST(EchoTest, EveryInputErrorIsOneBoundedLine) {
-  const std::string what = ErrorOf([] { KOOPCTL_THROW("f.json: key: " << std::string(100000, 'x') << "\nsecond line: expected y"); });
+  const std::string what = InputErrorOf([] { KOOPCTL_THROW("f.json: key: " << std::string(100000, 'x') << "\nsecond line: expected y"); });
   EXPECT_LE(what.size(), 400u);
   EXPECT_EQ(what.find('\n'), std::string::npos);
   EXPECT_NE(what.find("f.json: key: xxx"), std::string::npos) << what;  // the head names the file and key
@@ -63,7 +63,7 @@ TEST(EchoTest, NoSuggestionSearchOnLongStrings) {
   EXPECT_EQ(NearestWord(key, {"m1", "m2", "mmmmmmm"}), "");
   const Json j = Json::parse("{\"" + key + "\": 1}");
   ConfigNode node(j, "p.json", "plant");
-  const std::string what = ErrorOf([&] { node.Finish(); });
+  const std::string what = InputErrorOf([&] { node.Finish(); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_LT(seconds, 0.5);  // quadratic on 50k characters took seconds; linear takes microseconds
   EXPECT_NE(what.find("p.json: plant.mmmm"), std::string::npos) << what;
@@ -77,15 +77,15 @@ TEST(IntegerTest, ReadsSixtyFourBitsExactlyAndRefusesWhatDoesNotFit) {
   ConfigNode node(j, "f.json", "c");
   EXPECT_EQ(node.IntegerOf<std::uint64_t>("max", std::nullopt, Range::Seed()), std::numeric_limits<std::uint64_t>::max());
   EXPECT_EQ(node.IntegerOf<int>("whole", std::nullopt), 3);
-  EXPECT_EQ(ErrorOf([&] { node.IntegerOf<std::uint64_t>("over", std::nullopt, Range::Seed()); }),
+  EXPECT_EQ(InputErrorOf([&] { node.IntegerOf<std::uint64_t>("over", std::nullopt, Range::Seed()); }),
             "koopctl: f.json: c.over: expected an integer >= 0 and <= 18446744073709551615, got 1.8446744073709552e+19");
-  EXPECT_EQ(ErrorOf([&] { node.IntegerOf<std::uint64_t>("neg", std::nullopt, Range::Seed()); }),
+  EXPECT_EQ(InputErrorOf([&] { node.IntegerOf<std::uint64_t>("neg", std::nullopt, Range::Seed()); }),
             "koopctl: f.json: c.neg: expected an integer >= 0 and <= 18446744073709551615, got -1");
-  EXPECT_EQ(ErrorOf([&] { node.IntegerOf<std::uint64_t>("min", std::nullopt); }),
+  EXPECT_EQ(InputErrorOf([&] { node.IntegerOf<std::uint64_t>("min", std::nullopt); }),
             "koopctl: f.json: c.min: expected an integer >= 0, got -9223372036854775808");
-  EXPECT_EQ(ErrorOf([&] { node.IntegerOf<int>("big", std::nullopt, Range::Positive()); }),
+  EXPECT_EQ(InputErrorOf([&] { node.IntegerOf<int>("big", std::nullopt, Range::Positive()); }),
             "koopctl: f.json: c.big: expected an integer >= 1 and <= 2147483647, got 10000000000.0");
-  EXPECT_EQ(ErrorOf([&] { node.IntegerOf<long>("frac", std::nullopt); }),
+  EXPECT_EQ(InputErrorOf([&] { node.IntegerOf<long>("frac", std::nullopt); }),
             "koopctl: f.json: c.frac: expected an integer, got 2.5");
 }
 
@@ -93,7 +93,7 @@ TEST(IntegerTest, SeedsOnTheCommandLineAreIntegersBelowTwoToTheSixtyFour) {
   EXPECT_EQ(ParseSeed("0", "--seed"), 0u);
   EXPECT_EQ(ParseSeed("18446744073709551615", "--seed"), std::numeric_limits<std::uint64_t>::max());
   for (const char* bad : {"-1", "18446744073709551616", "1e3", "", "+1", "12abc"}) {
-    EXPECT_NE(ErrorOf([&] { ParseSeed(bad, "--seed"); }).find("--seed: expected an integer >= 0 and < 2^64"),
+    EXPECT_NE(InputErrorOf([&] { ParseSeed(bad, "--seed"); }).find("--seed: expected an integer >= 0 and < 2^64"),
               std::string::npos)
         << bad;
   }
@@ -101,13 +101,13 @@ TEST(IntegerTest, SeedsOnTheCommandLineAreIntegersBelowTwoToTheSixtyFour) {
 
 TEST(InputFileTest, OnlyRegularFilesAreRead) {
   const fs::path dir = Scratch("special");
-  EXPECT_EQ(ErrorOf([&] { ReadInputFile(dir); }), "koopctl: " + dir.string() + ": is a directory; expected a regular file");
+  EXPECT_EQ(InputErrorOf([&] { ReadInputFile(dir); }), "koopctl: " + dir.string() + ": is a directory; expected a regular file");
   const fs::path fifo = dir / "pipe.csv";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   // Returns at once: the open does not wait for a writer.
-  EXPECT_EQ(ErrorOf([&] { ReadCsv(fifo); }), "koopctl: " + fifo.string() + ": is a FIFO (named pipe); expected a regular file");
-  EXPECT_EQ(ErrorOf([&] { ReadJsonFile("/dev/zero"); }), "koopctl: /dev/zero: is a character device; expected a regular file");
-  EXPECT_NE(ErrorOf([&] { ReadJsonFile(dir / "none.json"); }).find("none.json: cannot open the file"), std::string::npos);
+  EXPECT_EQ(InputErrorOf([&] { ReadCsv(fifo); }), "koopctl: " + fifo.string() + ": is a FIFO (named pipe); expected a regular file");
+  EXPECT_EQ(InputErrorOf([&] { ReadJsonFile("/dev/zero"); }), "koopctl: /dev/zero: is a character device; expected a regular file");
+  EXPECT_NE(InputErrorOf([&] { ReadJsonFile(dir / "none.json"); }).find("none.json: cannot open the file"), std::string::npos);
   std::ofstream(dir / "ok.json") << R"({"a": 1})";
   fs::create_symlink(dir / "ok.json", dir / "link.json");
   EXPECT_EQ(ReadJsonFile(dir / "link.json")["a"], 1);  // a link to a regular file is one

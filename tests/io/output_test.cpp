@@ -14,7 +14,7 @@ namespace koopctl::io {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path Scratch(const std::string& name) {
+fs::path ScratchWithInput(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("koopctl_output_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "sub");
@@ -32,7 +32,7 @@ bool Refused(const std::vector<fs::path>& inputs, const std::vector<OutputPath>&
 }
 
 TEST(GuardOutputsTest, RefusesAnOutputThatIsAnInputUnderAnySpelling) {
-  const fs::path dir = Scratch("same");
+  const fs::path dir = ScratchWithInput("same");
   const fs::path data = dir / "sub" / "data.csv";
   EXPECT_TRUE(Refused({data}, {data}));
   EXPECT_TRUE(Refused({data}, {dir / "sub" / "." / "data.csv"}));
@@ -45,7 +45,7 @@ TEST(GuardOutputsTest, RefusesAnOutputThatIsAnInputUnderAnySpelling) {
 }
 
 TEST(GuardOutputsTest, RefusesAFolderThatContainsAnInput) {
-  const fs::path dir = Scratch("folder");
+  const fs::path dir = ScratchWithInput("folder");
   const fs::path data = dir / "sub" / "data.csv";
   EXPECT_TRUE(Refused({data}, {dir / "sub"}));
   EXPECT_TRUE(Refused({data}, {dir / "sub/"}));
@@ -62,7 +62,7 @@ TEST(GuardOutputsTest, RefusesAFolderThatContainsAnInput) {
 }
 
 TEST(GuardOutputsTest, AcceptsOutputsBesideOrBelowTheInputs) {
-  const fs::path dir = Scratch("accept");
+  const fs::path dir = ScratchWithInput("accept");
   const fs::path data = dir / "sub" / "data.csv";
   EXPECT_FALSE(Refused({data}, {dir / "sub" / "model.json"}));
   EXPECT_FALSE(Refused({data}, {dir / "sub" / "out"}));
@@ -73,7 +73,7 @@ TEST(GuardOutputsTest, AcceptsOutputsBesideOrBelowTheInputs) {
 }
 
 TEST(OutputSetTest, CommitReplacesFilesWholeAndLeavesNoTemporaries) {
-  const fs::path dir = Scratch("commit");
+  const fs::path dir = ScratchWithInput("commit");
   std::ofstream(dir / "a.txt") << "old";
   OutputSet out;
   out.Add(dir / "a.txt", "new");
@@ -92,7 +92,7 @@ TEST(OutputSetTest, CommitReplacesFilesWholeAndLeavesNoTemporaries) {
 }
 
 TEST(OutputSetTest, NothingAppearsBeforeCommit) {
-  const fs::path dir = Scratch("nothing");
+  const fs::path dir = ScratchWithInput("nothing");
   {
     OutputSet out;
     out.Add(dir / "never.txt", "x");
@@ -112,7 +112,7 @@ std::string Text(const fs::path& path) {
 // fails, as a kill there would stop it) leaves the first file new and no mark, never the old mark
 // beside a new file. The kill test cannot aim at that window: the renames take microseconds.
 TEST(OutputSetTest, ACommitStoppedBetweenRenamesLeavesNoMark) {
-  const fs::path dir = Scratch("mark");
+  const fs::path dir = ScratchWithInput("mark");
   std::ofstream(dir / "a.txt") << "old";
   std::ofstream(dir / "report.json") << "old";
   fs::create_directories(dir / "b.txt" / "in_the_way");
@@ -128,7 +128,7 @@ TEST(OutputSetTest, ACommitStoppedBetweenRenamesLeavesNoMark) {
 }
 
 TEST(OutputSetTest, TheMarkIsReplacedLast) {
-  const fs::path dir = Scratch("mark_ok");
+  const fs::path dir = ScratchWithInput("mark_ok");
   std::ofstream(dir / "report.json") << "old";
   OutputSet out;
   out.Add(dir / "a.txt", "new");

@@ -7,17 +7,18 @@
 #include "koopctl/core/error.hpp"
 #include "koopctl/io/problem.hpp"
 #include "koopctl/tune/cost.hpp"
+#include "tune_pid_problem.hpp"
 
 namespace koopctl {
 namespace {
 
-const std::string kProblem = std::string(KOOPCTL_SOURCE_DIR) + "/problems/tune_pid.json";
+using testing::kTunePidProblem;
 
 double Sum(const Json& pair) { return pair[0].get<double>() + pair[1].get<double>(); }
 
 // One run of the problem's pid with the given gains, through the plain simulate path.
 Json RunPid(const std::vector<std::string>& overrides) {
-  io::Problem p = io::LoadProblem(kProblem, overrides, {.only = {"pid"}, .build_model = nullptr});
+  io::Problem p = io::LoadProblem(kTunePidProblem, overrides, {.only = {"pid"}, .build_model = nullptr});
   return app::RunController(p, p.controllers.front()).summary;
 }
 
@@ -44,7 +45,7 @@ TEST(Cost, DefaultsAndUnknownKey) {
 TEST(Cost, TermsEqualTheRunMetrics) {
   // ITAE and a chattering weight, so that every term is exercised.
   const std::vector<std::string> cost = {"cost.tracking=itae", "cost.w_effort=2e-4", "cost.w_variation=0.01"};
-  const tune::TuningProblem t = tune::TuningProblem::Load({kProblem, "pid", std::nullopt, std::nullopt, cost});
+  const tune::TuningProblem t = tune::TuningProblem::Load({kTunePidProblem, "pid", std::nullopt, std::nullopt, cost});
   const std::vector<double> gains{55.5, 3.25, 12.0};
   const tune::TuningProblem::Evaluation e = t.Evaluate(gains);
 
@@ -69,7 +70,7 @@ TEST(Cost, TermsEqualTheRunMetrics) {
 TEST(Cost, ScenariosAreWeightedAndSummed) {
   const std::vector<std::string> set = {
       R"(scenarios=[{"name":"nominal"},{"name":"payload","weight":0.5,"set":["plant.m2=1.5"]}])"};
-  const tune::TuningProblem t = tune::TuningProblem::Load({kProblem, "pid", std::nullopt, std::nullopt, set});
+  const tune::TuningProblem t = tune::TuningProblem::Load({kTunePidProblem, "pid", std::nullopt, std::nullopt, set});
   const tune::TuningProblem::Evaluation e = t.Evaluate(t.initial());
   ASSERT_EQ(e.scenarios.size(), 2u);
   const Json nominal = RunPid({}), payload = RunPid({"plant.m2=1.5"});
@@ -98,7 +99,7 @@ TEST(Cost, DivergingScenarioIsAResultNotACrash) {
   const std::vector<std::string> set = {
       R"(scenarios=[{"name":"fine"},{"name":"coarse","set":["simulation.control_period=1e-3"]}])",
       "tuning.fosmc.set=[\"simulation.control_period=1e-4\",\"simulation.t_final=2\"]"};
-  const tune::TuningProblem t = tune::TuningProblem::Load({kProblem, "fosmc", std::nullopt, std::nullopt, set});
+  const tune::TuningProblem t = tune::TuningProblem::Load({kTunePidProblem, "fosmc", std::nullopt, std::nullopt, set});
   const tune::TuningProblem::Evaluation e = t.Evaluate(t.initial());
   ASSERT_EQ(e.scenarios.size(), 2u);
   EXPECT_EQ(e.scenarios[0].status, "ok");

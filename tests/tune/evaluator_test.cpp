@@ -11,11 +11,12 @@
 #include "koopctl/core/error.hpp"
 #include "koopctl/io/problem.hpp"
 #include "koopctl/tune/evaluator.hpp"
+#include "tune_pid_problem.hpp"
 
 namespace koopctl {
 namespace {
 
-const std::string kProblem = std::string(KOOPCTL_SOURCE_DIR) + "/problems/tune_pid.json";
+using testing::kTunePidProblem;
 
 // Short runs under a torque limit, with sampled payload and initial states.
 const std::vector<std::string> kRobust = {
@@ -25,7 +26,7 @@ const std::vector<std::string> kRobust = {
     "tuning.pid.algorithm=LN_COBYLA", R"(tuning.pid.aggregate={"cvar":0.5})"};
 
 TEST(Evaluator, AgreesWithThePlainSimulatePathScenarioByScenario) {
-  const tune::TuningProblem t = tune::TuningProblem::Load({kProblem, "pid", std::nullopt, std::nullopt, kRobust});
+  const tune::TuningProblem t = tune::TuningProblem::Load({kTunePidProblem, "pid", std::nullopt, std::nullopt, kRobust});
   ASSERT_EQ(t.scenarios().size(), 6u);
   const std::vector<double> gains{120, 15, 35};
   const tune::TuningProblem::Evaluation e = t.Evaluate(gains);
@@ -36,7 +37,7 @@ TEST(Evaluator, AgreesWithThePlainSimulatePathScenarioByScenario) {
     std::vector<std::string> overrides = kRobust;
     for (const auto& o : t.scenarios()[s].set) overrides.push_back(o);
     overrides.insert(overrides.end(), {"controllers.pid.kp=[120,120]", "controllers.pid.ki=[15,15]", "controllers.pid.kd=[35,35]"});
-    io::Problem p = io::LoadProblem(kProblem, overrides, {.only = {"pid"}, .build_model = nullptr});
+    io::Problem p = io::LoadProblem(kTunePidProblem, overrides, {.only = {"pid"}, .build_model = nullptr});
     const Json run = app::RunController(p, p.controllers.front()).summary;
     const Json& m = run["metrics"];
     // The same run through another path: equal to the last bit.
@@ -52,7 +53,7 @@ TEST(Evaluator, AgreesWithThePlainSimulatePathScenarioByScenario) {
 }
 
 TEST(Evaluator, TunedBlockIsWrittenThroughItsDeclaration) {
-  const tune::TuningProblem t = tune::TuningProblem::Load({kProblem, "pid", std::nullopt, std::nullopt, {}});
+  const tune::TuningProblem t = tune::TuningProblem::Load({kTunePidProblem, "pid", std::nullopt, std::nullopt, {}});
   const Json tuned = t.WithValues({120, 15, 35});
   const Json& block = tuned["controllers"]["pid"];
   EXPECT_EQ(block["kp"], Json::array({120.0, 120.0}));
@@ -68,11 +69,11 @@ TEST(Evaluator, TunedBlockIsWrittenThroughItsDeclaration) {
   ConfigNode node(block, "tuned", "controllers.pid");
   EXPECT_EQ(schema::WriteValue(control::ReadController(node)), block);
   // The other blocks are as the problem file has them.
-  EXPECT_EQ(tuned["plant"], ReadJsonFile(kProblem)["plant"]);
+  EXPECT_EQ(tuned["plant"], ReadJsonFile(kTunePidProblem)["plant"]);
 }
 
 TEST(Evaluator, SameBitsForEveryThreadCount) {
-  const tune::TuningProblem t = tune::TuningProblem::Load({kProblem, "pid", std::nullopt, std::nullopt, kRobust});
+  const tune::TuningProblem t = tune::TuningProblem::Load({kTunePidProblem, "pid", std::nullopt, std::nullopt, kRobust});
   const auto evaluate = [&](size_t threads) {
     const tbb::global_control pool(tbb::global_control::max_allowed_parallelism, threads);
     return t.Evaluate({90, 8, 30});
@@ -86,7 +87,7 @@ TEST(Evaluator, SameBitsForEveryThreadCount) {
 TEST(Evaluator, ParametersMustBeGainsAndBoundsAccepted) {
   const auto message = [](const std::vector<std::string>& set, const std::string& controller) {
     try {
-      tune::TuningProblem::Load({kProblem, controller, std::nullopt, std::nullopt, set});
+      tune::TuningProblem::Load({kTunePidProblem, controller, std::nullopt, std::nullopt, set});
     } catch (const InputError& e) {
       return std::string(e.what());
     }
@@ -118,7 +119,7 @@ TEST(Evaluator, InlineKfosmcRecipeIsIdentifiedOnce) {
       R"(scenarios=[{"name":"a"},{"name":"b","set":["plant.m2=1.3"]}])"};
   const auto dir = std::filesystem::temp_directory_path() / "koopctl_evaluator_kfosmc";
   std::filesystem::remove_all(dir);
-  const Json r = app::Tune({kProblem, "kf", std::nullopt, std::nullopt, set, dir, 1, true});
+  const Json r = app::Tune({kTunePidProblem, "kf", std::nullopt, std::nullopt, set, dir, 1, true});
   EXPECT_EQ(r["identifications"], 1);  // two scenarios, five evaluations, one identification
   EXPECT_EQ(r["evaluations"], 4);
   EXPECT_TRUE(std::filesystem::exists(dir / "kf_model.json"));

@@ -12,11 +12,12 @@
 #include "koopctl/app/tune.hpp"
 #include "koopctl/core/random.hpp"
 #include "koopctl/tune/evaluator.hpp"
+#include "tune_pid_problem.hpp"
 
 namespace koopctl {
 namespace {
 
-const std::string kProblem = std::string(KOOPCTL_SOURCE_DIR) + "/problems/tune_pid.json";
+using testing::kTunePidProblem;
 
 std::filesystem::path Scratch(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("koopctl_tune_test_" + name);
@@ -33,7 +34,7 @@ std::string Read(const std::filesystem::path& path) {
 
 TEST(Tune, BobyqaBeatsThePaperGains) {
   const auto out = Scratch("bobyqa");
-  const Json r = app::Tune({kProblem, "pid", std::nullopt, std::nullopt, {}, out, std::nullopt, true});
+  const Json r = app::Tune({kTunePidProblem, "pid", std::nullopt, std::nullopt, {}, out, std::nullopt, true});
   EXPECT_EQ(r["algorithm"], "LN_BOBYQA");
   EXPECT_EQ(r["parameters"][0]["initial"], 40.0);  // the paper's Kp is the starting point
   const double initial = r["initial"]["cost"], best = r["best"]["cost"];
@@ -56,7 +57,7 @@ TEST(Tune, OneGainOptimumSurvivesIndependentProbes) {
   const std::vector<std::string> set = {
       R"(tuning.pid.parameters=[{"key":"kd","lower":1,"upper":200,"log":true}])", "tuning.pid.algorithm=LN_SBPLX",
       "tuning.pid.xtol_rel=1e-6", "simulation.t_final=5"};
-  const app::TuneArgs args{kProblem, "pid", 60, std::nullopt, set, Scratch("one_gain"), std::nullopt, true};
+  const app::TuneArgs args{kTunePidProblem, "pid", 60, std::nullopt, set, Scratch("one_gain"), std::nullopt, true};
   const Json r = app::Tune(args);
   const double best = r["best"]["cost"], kd = r["best"]["values"][0];
   EXPECT_LT(best, r["initial"]["cost"].get<double>());
@@ -82,9 +83,9 @@ TEST(Tune, OneGainOptimumSurvivesIndependentProbes) {
 TEST(Tune, SameSeedSameBytesAndOtherSeedOtherHistory) {
   const std::vector<std::string> set = {"tuning.pid.algorithm=GN_CRS2_LM", "simulation.t_final=4"};
   const auto a = Scratch("seed_a"), b = Scratch("seed_b"), c = Scratch("seed_c");
-  app::Tune({kProblem, "pid", 40, 5, set, a, std::nullopt, true});
-  app::Tune({kProblem, "pid", 40, 5, set, b, std::nullopt, true});
-  const Json rc = app::Tune({kProblem, "pid", 40, 6, set, c, std::nullopt, true});
+  app::Tune({kTunePidProblem, "pid", 40, 5, set, a, std::nullopt, true});
+  app::Tune({kTunePidProblem, "pid", 40, 5, set, b, std::nullopt, true});
+  const Json rc = app::Tune({kTunePidProblem, "pid", 40, 6, set, c, std::nullopt, true});
   // Wall times live under "timing" and nowhere else: without them the files are the same bytes.
   const auto without_timing = [](const std::string& text) {
     Json j = Json::parse(text);
@@ -109,8 +110,8 @@ TEST(Tune, OneAndTwoThreadsGiveTheSameBestAndHistory) {
       "simulation.t_final=2", "plant.torque_limit=60", "tuning.pid.algorithm=LN_COBYLA", "tuning.pid.starts=3",
       R"(tuning.pid.constraints=[{"metric":"saturation_time","max":0.05}])", R"(tuning.pid.aggregate="max")",
       R"(scenarios={"sample":{"count":4,"seed":5,"ranges":{"plant.m2":[0.8,1.6],"initial_state.q":[[1.2,0.5],[1.9,1.0]]}}})"};
-  const Json one = app::Tune({kProblem, "pid", 24, 3, set, Scratch("threads_1"), 1, true});
-  const Json two = app::Tune({kProblem, "pid", 24, 3, set, Scratch("threads_2"), 2, true});
+  const Json one = app::Tune({kTunePidProblem, "pid", 24, 3, set, Scratch("threads_1"), 1, true});
+  const Json two = app::Tune({kTunePidProblem, "pid", 24, 3, set, Scratch("threads_2"), 2, true});
   EXPECT_EQ(one["timing"]["threads"], 1);
   EXPECT_EQ(two["timing"]["threads"], 2);
   EXPECT_EQ(one["best"], two["best"]);
@@ -125,7 +126,7 @@ TEST(Tune, DivergingPointsArePenalisedNotFatal) {
   // FOSMC at 1 ms diverges for the paper's gains; the tuner must still run and report.
   const std::vector<std::string> set = {
       "tuning.fosmc.set=[\"simulation.control_period=1e-3\",\"simulation.t_final=2\"]"};
-  const Json r = app::Tune({kProblem, "fosmc", 8, std::nullopt, set, Scratch("diverge"), std::nullopt, true});
+  const Json r = app::Tune({kTunePidProblem, "fosmc", 8, std::nullopt, set, Scratch("diverge"), std::nullopt, true});
   EXPECT_EQ(r["initial"]["scenarios"][0]["status"], "diverged");
   EXPECT_GE(r["initial"]["cost"].get<double>(), 1e6);  // the penalty, at least once
   EXPECT_EQ(r["evaluations"], 8);
