@@ -1,9 +1,15 @@
 #include "koopctl/app/identify.hpp"
 
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "koopctl/core/csv.hpp"
+#include "koopctl/core/dist.hpp"
 #include "koopctl/core/resources.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/io/output.hpp"
@@ -69,20 +75,28 @@ void RequireModelStep(const koopman::Trajectories& data, const koopman::KoopmanM
 
 Json Identify(const IdentifyArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  std::vector<std::filesystem::path> inputs = args.data;
-  inputs.push_back(args.config);
-  std::vector<io::OutputPath> outputs{args.out};
-  if (!args.lifted.empty()) {
-    outputs.emplace_back(args.lifted, "--lifted " + args.lifted.string());
-    outputs.push_back(io::SidecarOutput(args.lifted, "--lifted"));
-  }
-  io::GuardOutputs(inputs, outputs);
-  const Json config_json = ReadJsonFile(args.config);
-  const auto config = koopman::IdentifyConfig::FromJson(config_json, args.config.string());
-  const koopman::Trajectories data =
-      io::ReadTrajectories(args.data, StateColumns(config), InputColumns(config), config.time);
+  const int threads = args.threads.value_or(static_cast<int>(tbb::info::default_concurrency()));
+  const tbb::global_control pool(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(std::max(1, threads)));
+  // Under mpirun every rank reads the data (checked: a file one rank cannot read is every rank's
+  // failure) and Identify splits the sums over the pairs; without it, one process as always.
+  const bool distributed = dist::Size() > 1;
+  std::optional<koopman::IdentifyConfig> config;
+  std::optional<koopman::Trajectories> data;
+  dist::Checked([&] {
+    std::vector<std::filesystem::path> inputs = args.data;
+    inputs.push_back(args.config);
+    std::vector<io::OutputPath> outputs{args.out};
+    if (!args.lifted.empty()) {
+      outputs.emplace_back(args.lifted, "--lifted " + args.lifted.string());
+      outputs.push_back(io::SidecarOutput(args.lifted, "--lifted"));
+    }
+    io::GuardOutputs(inputs, outputs);
+    const Json config_json = ReadJsonFile(args.config);
+    config.emplace(koopman::IdentifyConfig::FromJson(config_json, args.config.string()));
+    data.emplace(io::ReadTrajectories(args.data, StateColumns(*config), InputColumns(*config), config->time));
+  });
   const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  koopman::IdentifyResult result = koopman::Identify(data, config);
+  koopman::IdentifyResult result = koopman::Identify(*data, *config, distributed);
   // Reading the CSVs is a phase of the command, ahead of Identify's own.
   Json timing = {{"read_s", read_s}};
   timing.update(result.timing);
@@ -97,20 +111,27 @@ Json Identify(const IdentifyArgs& args) {
   Json files = Json::array();
   for (const auto& d : args.data) files.push_back(d.string());
   model["fit"]["data"] = files;
-  model["fit"]["config"] = config.ToJson();
+  model["fit"]["config"] = config->ToJson();
   model["fit"]["koopctl_version"] = kVersion;
-  io::OutputSet out;
-  if (!args.lifted.empty()) {
-    out.Add(args.lifted, LiftedCsv(result.model, data));
-    out.AddJson(io::SidecarOutput(args.lifted, "--lifted").path,
-                {{"koopctl_version", kVersion}, {"model", args.out.string()}, {"data", model["fit"]["data"]},
-                 {"z_names", result.model.lifted_names()}, {"phi_names", model["feature_names"]},
-                 {"note", "row k: episode, z = ψ(x̃_k) (z0..), φ_k = [u_k, ψ_u(x_k) ⊗ u_k] (phi0..) for every usable "
-                          "sample k >= delay; snapshot pairs are consecutive rows of one episode"}});
-  }
-  out.AddJson(args.out, model);  // last: the set's mark (io::OutputSet)
-  out.Commit();
-  if (args.log) *args.log << "koopctl identify: " << result.Summary();
+  // Rank 0 writes, checked: its failure to write is every rank's exit status too.
+  dist::Checked([&] {
+    if (!dist::IsRoot()) return;
+    io::OutputSet out;
+    if (!args.lifted.empty()) {
+      out.Add(args.lifted, LiftedCsv(result.model, *data));
+      out.AddJson(io::SidecarOutput(args.lifted, "--lifted").path,
+                  {{"koopctl_version", kVersion}, {"model", args.out.string()}, {"data", model["fit"]["data"]},
+                   {"z_names", result.model.lifted_names()}, {"phi_names", model["feature_names"]},
+                   {"note", "row k: episode, z = ψ(x̃_k) (z0..), φ_k = [u_k, ψ_u(x_k) ⊗ u_k] (phi0..) for every usable "
+                            "sample k >= delay; snapshot pairs are consecutive rows of one episode"}});
+    }
+    out.AddJson(args.out, model);  // last: the set's mark (io::OutputSet)
+    out.Commit();
+    if (args.log) {
+      *args.log << "koopctl identify: " << result.Summary();
+      if (distributed) *args.log << "  ranks: " << dist::Size() << " (the sums over the pairs split among them)\n";
+    }
+  });
   return model;
 }
 

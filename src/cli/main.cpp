@@ -75,6 +75,8 @@ int Main(int argc, char** argv) {
   bool identify_quiet = false;
   idf->add_flag("--quiet", identify_quiet, "Do not print the fit's summary on stderr");
   idf->add_option("--lifted", identify.lifted, "Also write the lifted regressors of every sample (CSV)");
+  int identify_threads = 0;
+  auto* identify_threads_opt = idf->add_option("--threads", identify_threads, "Worker threads (default: the core count; the model is identical for every count and under mpirun for every rank count)")->check(CLI::Range(1, 4096));
 
   koopctl::app::ValidateArgs validate;
   auto* val = app.add_subcommand("validate", "N-step prediction error of a model on trajectory CSVs");
@@ -153,8 +155,8 @@ int Main(int argc, char** argv) {
     std::cerr << "koopctl: " << koopctl::BoundMessage(std::string(e.what()) + " (see koopctl --help)") << "\n";
     return 2;
   }
-  // Under mpirun only sweep is distributed; every other verb runs on rank 0 alone.
-  if (!*swp && !koopctl::dist::IsRoot()) return 0;
+  // Under mpirun sweep and identify are distributed; every other verb runs on rank 0 alone.
+  if (!*swp && !*idf && !koopctl::dist::IsRoot()) return 0;
   try {
     if (*swp) {
       failed_alone = true;  // until the sweep returns: a failure outside its checked regions
@@ -176,8 +178,11 @@ int Main(int argc, char** argv) {
     } else if (*col) {
       koopctl::app::Collect(collect);
     } else if (*idf) {
+      failed_alone = true;  // as sweep: until the distributed identify returns
       if (!identify_quiet) identify.log = &std::cerr;
+      if (*identify_threads_opt) identify.threads = identify_threads;
       koopctl::app::Identify(identify);
+      failed_alone = false;
     } else if (*val) {
       validate.horizons = koopctl::koopman::ParseHorizons(horizons);
       koopctl::app::Validate(validate);

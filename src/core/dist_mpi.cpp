@@ -110,6 +110,16 @@ std::vector<double> SumInRankOrder(const std::vector<double>& values) {
   return sum;
 }
 
+std::vector<double> BroadcastFromRoot(std::vector<double> values) {
+  if (size == 1) return values;
+  // The length as a double: exact below 2^53, and one datatype for both broadcasts.
+  double length = static_cast<double>(values.size());
+  MPI_Bcast(&length, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  values.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(values.data(), Count(values.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  return values;
+}
+
 void Abort(int status) {
   if (size > 1) MPI_Abort(MPI_COMM_WORLD, status);
   std::exit(status);

@@ -18,6 +18,7 @@ void Check(const std::exception_ptr& local) {
 
 std::vector<double> GatherToRoot(const std::vector<double>& local) { return local; }
 std::vector<double> SumInRankOrder(const std::vector<double>& values) { return values; }
+std::vector<double> BroadcastFromRoot(std::vector<double> values) { return values; }
 
 void Abort(int status) { std::exit(status); }
 

@@ -14,6 +14,7 @@
 #include "data_select.hpp"
 #include "fit.hpp"
 #include "lifted_pairs.hpp"
+#include "koopctl/core/dist.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/resources.hpp"
 #include "koopctl/koopman/dictionaries/concatenation.hpp"
@@ -223,7 +224,16 @@ std::string IdentifyResult::Summary() const {
   return out.str();
 }
 
-IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) {
+IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config, bool distributed) {
+  // Distributed, each phase that can fail runs checked (core/dist.hpp), so a failure on one rank
+  // is every rank's before any waits on it in a collective sum.
+  auto phase_checked = [distributed](auto&& work) {
+    if (distributed) {
+      dist::Checked(work);
+    } else {
+      work();
+    }
+  };
   const auto start = std::chrono::steady_clock::now();
   auto phase = start;
   auto lap = [&phase] {
@@ -233,25 +243,35 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
     return s;
   };
   nlohmann::json timing;
-  config.Validate();
-  data.Validate();
-  const Lifts l = Prepare(data, config);
-  timing["dictionary_s"] = lap();
+  std::optional<Lifts> prepared;
   // Θ in memory only for the fits that need all of it; the rest lift it chunk by chunk, once for
   // the normal equations and once for the residuals.
   std::optional<Snapshots> s;
   std::optional<internal::LiftedPairs> pairs_source;
-  if (!l.holds_theta.empty()) {
-    s = Lift(*l.lift, *l.input_lift, l.states(), l.inputs());
-    KOOPCTL_DEMAND(s->pairs == l.pairs);
-    timing["lift_s"] = lap();
-    pairs_source.emplace(*s, l.states(), l.lift->delay());
-  } else {
-    pairs_source.emplace(*l.lift, *l.input_lift, l.states(), l.inputs());
-  }
+  phase_checked([&] {
+    config.Validate();
+    data.Validate();
+    prepared.emplace(Prepare(data, config));
+    const Lifts& l = *prepared;
+    timing["dictionary_s"] = lap();
+    if (!l.holds_theta.empty()) {
+      s = Lift(*l.lift, *l.input_lift, l.states(), l.inputs());
+      KOOPCTL_DEMAND(s->pairs == l.pairs);
+      timing["lift_s"] = lap();
+      pairs_source.emplace(*s, l.states(), l.lift->delay());
+    } else {
+      pairs_source.emplace(*l.lift, *l.input_lift, l.states(), l.inputs());
+      // Only the streamed sums are split: a fit on all of Θ runs whole on every rank.
+      pairs_source->set_distributed(distributed);
+    }
+  });
+  const Lifts& l = *prepared;
   const internal::LiftedPairs& data_pairs = *pairs_source;
   KOOPCTL_DEMAND(data_pairs.pairs() == l.pairs);
-  const internal::NormalSums sums = internal::NormalEquations(data_pairs, !OutputMapIsSelection(*l.lift));
+  // Every phase from here on does the same on every rank (the sums come back whole on each), so
+  // a failure is every rank's; checked only so that one rank reports it.
+  internal::NormalSums sums;
+  phase_checked([&] { sums = internal::NormalEquations(data_pairs, !OutputMapIsSelection(*l.lift)); });
   const MatrixX& gram = sums.gram;
   const MatrixX& cross = sums.cross;
   // Streaming lifts while it sums: one phase.
@@ -259,20 +279,40 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
   const long n_pairs = data_pairs.pairs();
   const int p = data_pairs.p(), q = data_pairs.q();
   const double lambda_sum = config.AbsoluteLambda(n_pairs);
-  const VectorX scale =
-      config.scale == Scaling::kStandardize ? internal::RegressorScales(sums.sum, gram, n_pairs) : VectorX();
-  internal::FitOutput fit = Solve(s ? &*s : nullptr, gram, cross, n_pairs, config, lambda_sum, scale);
+  VectorX scale;
+  internal::FitOutput fit;
   std::string c_how;
-  MatrixX C = FitOutputMap(*l.lift, sums, &c_how);
-  if (config.multi_step() || config.stability) {
-    const VectorX d = scale.size() ? scale : VectorX(VectorX::Ones(data_pairs.regressors()));
-    internal::FitForControl({*s, gram, cross, config, lambda_sum, d, l.states(), l.lift->delay(), C}, &fit);
-  }
+  MatrixX C;
+  phase_checked([&] {
+    if (config.scale == Scaling::kStandardize) scale = internal::RegressorScales(sums.sum, gram, n_pairs);
+    fit = Solve(s ? &*s : nullptr, gram, cross, n_pairs, config, lambda_sum, scale);
+    C = FitOutputMap(*l.lift, sums, &c_how);
+    if (config.multi_step() || config.stability) {
+      const VectorX d = scale.size() ? scale : VectorX(VectorX::Ones(data_pairs.regressors()));
+      internal::FitForControl({*s, gram, cross, config, lambda_sum, d, l.states(), l.lift->delay(), C}, &fit);
+    }
+  });
   timing["solve_s"] = lap();
   double sse = 0;
   VectorX sse_state;
-  internal::Residuals(data_pairs, fit.W, C, &sse, &sse_state);
-  timing["residuals_s"] = lap();  // a second pass over the pairs
+  double bound = 0;
+  std::string residuals_how;
+  phase_checked([&] {
+    // From the sums when rounding cannot spoil them, else a second pass over the pairs.
+    const long chunks = static_cast<long>(data_pairs.chunks().size());
+    std::ostringstream how;
+    how.precision(2);
+    if (internal::ResidualsFromSums(sums, fit.W, C, chunks, &sse, &sse_state, &bound)) {
+      how << "from the normal equations, |z₊|² - 2 tr(WᵀΘᵀZ₊) + tr(WᵀΘᵀΘW) (rounding bound " << bound
+          << " of each sum)";
+    } else {
+      internal::Residuals(data_pairs, fit.W, C, &sse, &sse_state);
+      how << "a second pass over the pairs (from the normal equations the rounding bound would be " << bound
+          << " of a sum, above " << internal::kResidualShortcutError << ")";
+    }
+    residuals_how = how.str();
+  });
+  timing["residuals_s"] = lap();
   Eigen::SelfAdjointEigenSolver<MatrixX> eig(gram, Eigen::EigenvaluesOnly);
   const VectorX ev = eig.eigenvalues().cwiseMax(0.0);
   const double cond = ev[0] > 0 ? std::sqrt(ev[ev.size() - 1] / ev[0]) : INFINITY;
@@ -297,6 +337,7 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
       {"regularization", nlohmann::json(schema::Write(config.regularization))},
       {"solver", config.method == Method::kDmd ? "svd" : ToString(config.solver)},
       {"output_map", c_how},
+      {"residuals", residuals_how},
       {"message", fit.message},
       {"solver_summary", fit.summary},
       {"seed", config.seed},
@@ -317,9 +358,13 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
     fit_json["scale"] = {{"type", "standardize"}, {"factors", nlohmann::json(schema::VectorToJson(scale))},
                          {"note", "A and B are in original units: the factors are already folded back"}};
   MatrixX A = fit.W.topRows(p).transpose(), B = fit.W.bottomRows(q).transpose();
-  IdentifyResult out(KoopmanModel(config.method, data.dt, l.state_names, l.input_names,
-                                  FittedSpec(l.dictionary, *l.lift, *l.input_lift), std::move(A), std::move(B),
-                                  std::move(C), std::move(fit_json), config.source));
+  std::optional<IdentifyResult> made;
+  phase_checked([&] {
+    made.emplace(KoopmanModel(config.method, data.dt, l.state_names, l.input_names,
+                              FittedSpec(l.dictionary, *l.lift, *l.input_lift), std::move(A), std::move(B), std::move(C),
+                              std::move(fit_json), config.source));
+  });
+  IdentifyResult& out = *made;
   timing["model_s"] = lap();  // spectrum and generator (matrix logarithm)
   out.status = fit.converged ? IdentifyStatus::kConverged : IdentifyStatus::kNoConvergence;
   out.message = fit.message;
@@ -334,7 +379,7 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
   out.lambda = lambda_sum / pairs;
   out.timing = timing;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return out;
+  return std::move(out);
 }
 
 }  // namespace koopctl::koopman

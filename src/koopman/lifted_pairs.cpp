@@ -1,10 +1,25 @@
 #include "lifted_pairs.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "koopctl/core/error.hpp"
 
 namespace koopctl::koopman::internal {
+namespace {
+
+// A partial's matrices as numbers for SumOverChunksOnRanks, in a fixed order.
+template <class M>
+void Append(const M& m, std::vector<double>* out) {
+  out->insert(out->end(), m.data(), m.data() + m.size());
+}
+template <class M>
+void Take(const double** at, M* m) {
+  std::copy(*at, *at + m->size(), m->data());
+  *at += m->size();
+}
+
+}  // namespace
 
 LiftedPairs::LiftedPairs(const ConcatenatedDictionary& lift, const ConcatenatedDictionary& input_lift,
                          const std::vector<MatrixX>& states, const std::vector<MatrixX>& inputs)
@@ -79,7 +94,8 @@ NormalSums NormalEquations(const LiftedPairs& data, bool output_map) {
     s.gram.setZero(r, r);
     s.cross.setZero(r, p);
     s.sum.setZero(r);
-    if (output_map) s.zz_last.setZero(p, p), s.zx.setZero(p, n);
+    s.zz_first.setZero(p, p), s.zz_last.setZero(p, p);
+    if (output_map) s.zx.setZero(p, n);
     return s;
   };
   auto add = [&](const PairChunk& c, const Eigen::Ref<const MatrixX>& f, NormalSums* s) {
@@ -89,21 +105,36 @@ NormalSums NormalEquations(const LiftedPairs& data, bool output_map) {
     s->cross.noalias() += theta * f.block(0, 1, p, c.pairs).transpose();
     s->sum += theta.rowwise().sum();
     s->samples += c.pairs + (c.last ? 1 : 0);
+    if (c.first == 0) s->zz_first.selfadjointView<Eigen::Lower>().rankUpdate(f.col(0).head(p));
+    if (c.last) s->zz_last.selfadjointView<Eigen::Lower>().rankUpdate(f.col(c.pairs).head(p));
     if (!output_map) return;
     const long cols = c.pairs + (c.last ? 1 : 0);  // the next chunk starts at this one's last column
     s->zx.noalias() += f.topLeftCorner(p, cols) * data.States(c).topRows(cols);
-    if (c.last) s->zz_last.selfadjointView<Eigen::Lower>().rankUpdate(f.col(c.pairs).head(p));
   };
   auto combine = [&](NormalSums* a, const NormalSums& b) {
     a->gram += b.gram;
     a->cross += b.cross;
     a->sum += b.sum;
     a->samples += b.samples;
-    if (output_map) a->zz_last += b.zz_last, a->zx += b.zx;
+    a->zz_first += b.zz_first, a->zz_last += b.zz_last;
+    if (output_map) a->zx += b.zx;
   };
-  NormalSums out = SumOverChunks<NormalSums>(data, zero, add, combine);
+  auto pack = [&](const NormalSums& t, std::vector<double>* v) {
+    Append(t.gram, v), Append(t.cross, v), Append(t.sum, v), Append(t.zz_first, v), Append(t.zz_last, v);
+    Append(t.zx, v);
+    v->push_back(static_cast<double>(t.samples));  // exact: far below 2^53
+  };
+  auto unpack = [&](const double* at) {
+    NormalSums t = zero();
+    Take(&at, &t.gram), Take(&at, &t.cross), Take(&at, &t.sum), Take(&at, &t.zz_first), Take(&at, &t.zz_last);
+    Take(&at, &t.zx);
+    t.samples = static_cast<long>(*at);
+    return t;
+  };
+  NormalSums out = SumOverChunksOnRanks<NormalSums>(data, zero, add, combine, pack, unpack);
   out.gram = out.gram.selfadjointView<Eigen::Lower>();
-  if (output_map) out.zz_last = out.zz_last.selfadjointView<Eigen::Lower>();
+  out.zz_first = out.zz_first.selfadjointView<Eigen::Lower>();
+  out.zz_last = out.zz_last.selfadjointView<Eigen::Lower>();
   return out;
 }
 
@@ -124,9 +155,42 @@ void Residuals(const LiftedPairs& data, const MatrixX& W, const MatrixX& C, doub
     s->state += (C * r).rowwise().squaredNorm();
   };
   auto combine = [](Sse* a, const Sse& b) { a->total += b.total, a->state += b.state; };
-  const Sse s = SumOverChunks<Sse>(data, zero, add, combine);
+  auto pack = [](const Sse& t, std::vector<double>* v) { v->push_back(t.total), Append(t.state, v); };
+  auto unpack = [&](const double* at) {
+    Sse t = zero();
+    t.total = *at++;
+    Take(&at, &t.state);
+    return t;
+  };
+  const Sse s = SumOverChunksOnRanks<Sse>(data, zero, add, combine, pack, unpack);
   *sse = s.total;
   *sse_state = s.state;
+}
+
+bool ResidualsFromSums(const NormalSums& sums, const MatrixX& W, const MatrixX& C, long chunks, double* sse,
+                       VectorX* sse_state, double* bound) {
+  const long p = W.cols(), r = W.rows();
+  const MatrixX yy = sums.gram.topLeftCorner(p, p) - sums.zz_first + sums.zz_last;
+  const MatrixX hw = sums.cross.transpose() * W;
+  MatrixX e = yy - hw - hw.transpose();
+  e.noalias() += W.transpose() * (sums.gram * W);
+  const VectorX root_g = sums.gram.diagonal().cwiseMax(0.0).cwiseSqrt();
+  const VectorX v = yy.diagonal().cwiseMax(0.0).cwiseSqrt() + W.cwiseAbs().transpose() * root_g;
+  const double gamma = std::numeric_limits<double>::epsilon() *
+                       (std::sqrt(static_cast<double>(kChunkPairs)) + std::log2(std::max(1.0, static_cast<double>(chunks))) +
+                        std::sqrt(static_cast<double>(r)) + 4.0);
+  const double total = e.trace(), total_bound = gamma * v.squaredNorm();
+  const VectorX state = (C * e * C.transpose()).diagonal();
+  const VectorX state_bound = gamma * (C.cwiseAbs() * v).array().square().matrix();
+  // A sum within its bound of zero is no answer (an exact fit's residual is pure rounding).
+  double worst = total > 0 ? total_bound / total : INFINITY;
+  for (long i = 0; i < state.size(); ++i)
+    worst = std::max(worst, state[i] > 0 ? state_bound[i] / state[i] : state_bound[i] > 0 ? INFINITY : 0.0);
+  *bound = worst;
+  if (!(worst <= kResidualShortcutError)) return false;
+  *sse = total;
+  *sse_state = state;
+  return true;
 }
 
 }  // namespace koopctl::koopman::internal

@@ -29,3 +29,15 @@ if(KOOPCTL_MPI)
     set_tests_properties(app.mpi.sweep_${mode} PROPERTIES TIMEOUT 300)
   endforeach()
 endif()
+
+# `identify` under mpiexec: the same model bytes for -np 2 and 3 as for one process and
+# --threads 2; a bad config, a data file missing on one rank and ranks reading different data
+# exit 2 with one line, write nothing and do not hang.
+if(KOOPCTL_MPI)
+  foreach(mode IN ITEMS same fail)
+    add_test(NAME app.mpi.identify_${mode}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_identify_test.sh ${mode} ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG}
+                     $<TARGET_FILE:koopctl_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_identify_${mode})
+    set_tests_properties(app.mpi.identify_${mode} PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()

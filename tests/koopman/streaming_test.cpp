@@ -1,5 +1,6 @@
 // Streaming identification (issue 19): Θ formed chunk by chunk equals an in-memory fit, the model
-// is the same bytes for any thread count, `auto` keeps LDLT where it used to take the COD, and
+// is the same bytes for any thread count, the residuals from the normal equations equal the
+// explicit sum, `auto` keeps LDLT where it used to take the COD, and
 // solves that hold all of Θ state their memory.
 
 #include <gtest/gtest.h>
@@ -83,7 +84,7 @@ TEST(Streaming, StreamedModelEqualsTheInMemoryFit) {
 }
 
 TEST(Streaming, SameModelBytesForOneAndTwoThreads) {
-  // 40 episodes of 1100 samples: 80 chunks, three waves of partial sums.
+  // 40 episodes of 1100 samples: 80 chunks, three waves of the chunk tree.
   std::mt19937_64 rng(8);
   const MatrixX A = RandomStable(3, rng), B = RandomMatrix(3, 2, rng);
   const Trajectories data = LinearData(A, B, 40, 1100, 4, 1e-2);
@@ -96,6 +97,55 @@ TEST(Streaming, SameModelBytesForOneAndTwoThreads) {
     arena.execute([&] { dump[threads - 1] = Identify(data, config).model.ToJson().dump(); });
   }
   EXPECT_EQ(dump[0], dump[1]);
+}
+
+// Σ |z₊ - A z - B φ|² over every pair, and per state through C, computed from the model alone.
+void ExplicitResiduals(const KoopmanModel& model, const Trajectories& data, double* sse, VectorX* per_state) {
+  const int d = model.delay();
+  *sse = 0;
+  *per_state = VectorX::Zero(model.state_dim());
+  for (size_t e = 0; e < data.states.size(); ++e) {
+    const MatrixX& X = data.states[e];
+    for (long k = d; k + 1 < X.rows(); ++k) {
+      const VectorX x_aug = model.AugmentState(X.topRows(k + 1));
+      const VectorX r = model.Lift(model.AugmentState(X.topRows(k + 2))) - model.A() * model.Lift(x_aug) -
+                        model.B() * model.InputFeatures(x_aug, data.inputs[e].row(k).transpose());
+      *sse += r.squaredNorm();
+      *per_state += (model.C() * r).cwiseAbs2();
+    }
+  }
+}
+
+// The residuals come from the normal equations when rounding cannot spoil them (no second pass)
+// and equal the explicit sum; an exact fit, whose residual is all rounding, takes the second pass
+// and still reports the explicit value.
+TEST(Streaming, ResidualsFromTheNormalEquationsEqualTheExplicitSum) {
+  const Trajectories data = ChunkedData();
+  const IdentifyResult r = Identify(data, Config(kLift));
+  EXPECT_EQ(r.model.fit()["residuals"].get<std::string>().rfind("from the normal equations", 0), 0u)
+      << r.model.fit()["residuals"];
+  double sse = 0;
+  VectorX per_state;
+  ExplicitResiduals(r.model, data, &sse, &per_state);
+  const double pairs = static_cast<double>(r.snapshots);
+  // 1e-9: the shortcut's own rounding bound is below 1e-7 of each sum (kResidualShortcutError),
+  // and the two differ in summation order.
+  EXPECT_NEAR(r.residual_rms, std::sqrt(sse / pairs), 1e-9 * r.residual_rms);
+  for (long i = 0; i < per_state.size(); ++i)
+    EXPECT_NEAR(r.residual_rms_per_state[i], std::sqrt(per_state[i] / pairs), 1e-9 * r.residual_rms_per_state[i]) << i;
+
+  // Noise-free linear data and the identity lift: the fit is exact up to λ's tiny bias.
+  std::mt19937_64 rng(21);
+  const MatrixX A = RandomStable(3, rng, 0.9), B = RandomMatrix(3, 2, rng);
+  const Trajectories exact = LinearData(A, B, 3, 500, 22, 0.0);
+  const IdentifyResult x = Identify(exact, Config({{"method", "edmdc"},
+                                                   {"dictionary", {{{"type", "identity"}}}},
+                                                   {"regularization", {{"type", "ridge"}, {"lambda", 1e-14}}}}));
+  EXPECT_EQ(x.model.fit()["residuals"].get<std::string>().rfind("a second pass over the pairs", 0), 0u)
+      << x.model.fit()["residuals"];
+  ExplicitResiduals(x.model, exact, &sse, &per_state);
+  EXPECT_LT(x.residual_rms, 1e-8);
+  EXPECT_NEAR(x.residual_rms, std::sqrt(sse / static_cast<double>(x.snapshots)), 1e-6 * x.residual_rms + 1e-15);
 }
 
 // A Gram near singular but a well-posed ridge problem: monomials to degree 5 of states that stay

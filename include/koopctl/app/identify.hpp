@@ -2,6 +2,7 @@
 // `koopctl identify` and `koopctl validate`, and the `identify` half of an inline KFOSMC recipe.
 
 #include <filesystem>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -33,6 +34,7 @@ struct IdentifyArgs {
   std::filesystem::path out;
   std::ostream* log = nullptr;  ///< where the summary goes (the CLI: stderr unless --quiet)
   std::filesystem::path lifted; ///< if set: the lifted regressors as CSV (LiftedCsv) + FILE.json names
+  std::optional<int> threads;   ///< worker threads (default: the core count); the model's bits do not depend on it
 };
 
 /// The lifted regressors of every usable sample, as the model lifts them: header
@@ -41,7 +43,9 @@ struct IdentifyArgs {
 /// checking the solve with another tool (numpy.linalg.lstsq, sklearn).
 std::string LiftedCsv(const koopman::KoopmanModel& model, const koopman::Trajectories& data);
 /// Fits and writes the model atomically, then writes IdentifyResult::Summary() to `log`.
-/// Returns the model JSON.
+/// Returns the model JSON. Under mpirun (core/dist.hpp) a collective: every rank reads the data
+/// and sums its share of the snapshot pairs' chunks, rank 0 alone writes, and a failure on any
+/// rank writes nothing and throws dist::Failure on every rank.
 Json Identify(const IdentifyArgs& args);
 
 struct ValidateArgs {

@@ -90,6 +90,9 @@ std::vector<double> GatherToRoot(const std::vector<double>& local);
 /// library's), so the bits do not depend on the MPI implementation.
 std::vector<double> SumInRankOrder(const std::vector<double>& values);
 
+/// Collective: rank 0's `values` (any length) on every rank.
+std::vector<double> BroadcastFromRoot(std::vector<double> values);
+
 /// Ends the whole run with `status`: MPI_Abort when several ranks run, else std::exit.
 [[noreturn]] void Abort(int status);
 

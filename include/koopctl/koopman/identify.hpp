@@ -52,6 +52,11 @@ struct IdentifyResult {
   std::string Summary() const;
 };
 
-IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config);
+/// With `distributed` (`koopctl identify` under mpirun), a collective over the MPI ranks
+/// (core/dist.hpp): every rank passes the same data and config, the streamed sums over the
+/// snapshot pairs are split across the ranks in the fixed chunk tree (the same bits as one
+/// process), every rank returns the same result, and a failure on any rank throws dist::Failure
+/// on every rank. Fits that hold all of Θ run whole on every rank.
+IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config, bool distributed = false);
 
 }  // namespace koopctl::koopman
