@@ -136,16 +136,25 @@ Json Identify(const IdentifyArgs& args) {
 }
 
 Json Validate(const ValidateArgs& args) {
-  std::vector<std::filesystem::path> inputs = args.data;
-  inputs.push_back(args.model);
-  std::vector<io::OutputPath> outputs{args.out};
-  if (!args.predictions.empty()) outputs.emplace_back(args.predictions, "--predictions " + args.predictions.string());
-  io::GuardOutputs(inputs, outputs);
-  const Json model_json = ReadJsonFile(args.model);
-  const auto model = koopman::KoopmanModel::FromJson(model_json, args.model.string());
-  const koopman::Trajectories data =
-      io::ReadTrajectories(args.data, model.state_names(), model.input_names(), model.time());
-  RequireModelStep(data, model, args.model.string());
+  // Under mpirun every rank reads the model and the data (checked, as identify's), predicts a
+  // block of the episodes and gets the whole result; with --predictions, one rank's CSV holds
+  // every row, so each rank predicts everything. Rank 0 writes.
+  const bool distributed = dist::Size() > 1 && args.predictions.empty();
+  std::optional<koopman::KoopmanModel> model_read;
+  std::optional<koopman::Trajectories> data_read;
+  dist::Checked([&] {
+    std::vector<std::filesystem::path> inputs = args.data;
+    inputs.push_back(args.model);
+    std::vector<io::OutputPath> outputs{args.out};
+    if (!args.predictions.empty()) outputs.emplace_back(args.predictions, "--predictions " + args.predictions.string());
+    io::GuardOutputs(inputs, outputs);
+    model_read.emplace(koopman::KoopmanModel::FromJson(ReadJsonFile(args.model), args.model.string()));
+    data_read.emplace(io::ReadTrajectories(args.data, model_read->state_names(), model_read->input_names(),
+                                           model_read->time()));
+    RequireModelStep(*data_read, *model_read, args.model.string());
+  });
+  const koopman::KoopmanModel& model = *model_read;
+  const koopman::Trajectories& data = *data_read;
   std::string predictions;
   koopman::PredictionSink sink;
   if (!args.predictions.empty()) {
@@ -154,8 +163,11 @@ Json Validate(const ValidateArgs& args) {
     double samples = 0;
     for (const auto& X : data.states) samples += static_cast<double>(X.rows());
     const double numbers = 4.0 + 2.0 * static_cast<double>(model.state_names().size());
-    CheckMemory(samples * static_cast<double>(args.horizons.size()) * numbers * 24, "--predictions " + args.predictions.string(),
-                std::to_string(args.horizons.size()) + " horizons x " + FormatDouble(samples) + " windows");
+    dist::Checked([&] {
+      CheckMemory(samples * static_cast<double>(args.horizons.size()) * numbers * 24,
+                  "--predictions " + args.predictions.string(),
+                  std::to_string(args.horizons.size()) + " horizons x " + FormatDouble(samples) + " windows");
+    });
     predictions = "episode,start,horizon,t";
     for (const auto& name : model.state_names()) predictions.append(",").append(name).append("_pred");
     for (const auto& name : model.state_names()) predictions.append(",").append(name).append("_true");
@@ -168,7 +180,10 @@ Json Validate(const ValidateArgs& args) {
       predictions += '\n';
     };
   }
-  const koopman::ValidationResult result = koopman::Validate(model, data, args.horizons, sink);
+  std::optional<koopman::ValidationResult> validated;
+  // The checks inside see the same data on every rank, so they fail on every rank alike.
+  dist::Checked([&] { validated.emplace(koopman::Validate(model, data, args.horizons, sink, distributed)); });
+  const koopman::ValidationResult& result = *validated;
   Json report = result.ToJson();
   report["koopctl_version"] = kVersion;
   report["command"] = "validate";
@@ -176,15 +191,18 @@ Json Validate(const ValidateArgs& args) {
   Json files = Json::array();
   for (const auto& d : args.data) files.push_back(d.string());
   report["data"] = files;
-  io::OutputSet out;
   if (!args.predictions.empty()) {
     // Relative to the report's folder when beside it, so `koopctl plot` finds it after a move.
     const auto rel = std::filesystem::relative(args.predictions, args.out.parent_path().empty() ? "." : args.out.parent_path());
     report["predictions"] = rel.empty() ? args.predictions.string() : rel.string();
-    out.Add(args.predictions, std::move(predictions));
   }
-  out.AddJson(args.out, report);
-  out.Commit();
+  dist::Checked([&] {
+    if (!dist::IsRoot()) return;
+    io::OutputSet out;
+    if (!args.predictions.empty()) out.Add(args.predictions, std::move(predictions));
+    out.AddJson(args.out, report);
+    out.Commit();
+  });
   return report;
 }
 

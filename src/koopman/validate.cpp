@@ -5,8 +5,9 @@
 #include <cmath>
 
 #include "data_select.hpp"
-#include "koopctl/core/schema_eigen.hpp"
+#include "koopctl/core/dist.hpp"
 #include "koopctl/core/error.hpp"
+#include "koopctl/core/schema_eigen.hpp"
 
 namespace koopctl::koopman {
 namespace {
@@ -33,7 +34,8 @@ ValidationResult Validate(const KoopmanModel& model, const Trajectories& data, i
 }
 
 ValidationResult Validate(const KoopmanModel& model, const Trajectories& data, const std::vector<int>& horizons,
-                          const PredictionSink& sink) {
+                          const PredictionSink& sink, bool distributed) {
+  KOOPCTL_DEMAND(!(sink && distributed));  // the predictions of every episode go to one sink
   data.Validate();
   const std::string& src = data.source.empty() ? std::string("data") : data.source;
   KOOPCTL_THROW_UNLESS(!horizons.empty(), src << ": horizon: expected at least one horizon");
@@ -52,31 +54,61 @@ ValidationResult Validate(const KoopmanModel& model, const Trajectories& data, c
   // slot[j]: the horizons (indices into `horizons`) compared after j steps.
   std::vector<std::vector<size_t>> slot(longest + 1);
   for (size_t i = 0; i < horizons.size(); ++i) slot[horizons[i]].push_back(i);
-  std::vector<VectorX> sse(horizons.size(), VectorX::Zero(n));
-  std::vector<long> windows(horizons.size(), 0);
-  VectorX sum = VectorX::Zero(n), sum2 = VectorX::Zero(n);
-  long samples = 0;
-  VectorX x_aug(model.augmented_dim());
-  for (size_t e = 0; e < states.size(); ++e) {
-    const MatrixX& X = states[e];
-    for (long t = 0; t < X.rows(); ++t) sum += X.row(t).transpose(), sum2 += X.row(t).transpose().cwiseAbs2();
-    samples += X.rows();
-    for (long k = d; k + shortest < X.rows(); ++k) {
-      for (int lag = 0; lag <= d; ++lag) x_aug.segment(lag * n, n) = X.row(k - lag).transpose();
-      VectorX z = model.Lift(x_aug);
-      const long steps = std::min<long>(longest, X.rows() - 1 - k);
-      for (long j = 0; j < steps; ++j) {
-        z = model.StepLifted(z, inputs[e].row(k + j).transpose());
-        if (slot[j + 1].empty()) continue;
-        const VectorX predicted = model.C() * z;
-        const VectorX truth = X.row(k + j + 1).transpose();
-        for (size_t i : slot[j + 1]) {
-          sse[i] += (predicted - truth).cwiseAbs2();
-          ++windows[i];
-          if (sink) sink(e, k, horizons[i], predicted, truth);
+  // Each episode's sums on their own, then added in episode order: the same bits in one process
+  // and split over MPI ranks (a block of episodes per rank; the partials gathered in episode order).
+  const size_t H = horizons.size();
+  const size_t width = H * n + H + 2 * n + 1;  // per horizon Σ|e|² and windows; Σx, Σx², samples
+  const auto [first, last] = distributed ? dist::MyBlock(states.size()) : std::pair<size_t, size_t>{0, states.size()};
+  std::vector<double> partial((last - first) * width, 0.0);
+  const auto predict = [&] {
+    VectorX x_aug(model.augmented_dim());
+    for (size_t e = first; e < last; ++e) {
+      double* p = partial.data() + (e - first) * width;
+      Eigen::Map<MatrixX> sse(p, n, static_cast<long>(H));
+      double* windows = p + H * n;
+      Eigen::Map<VectorX> sum(windows + H, n), sum2(windows + H + n, n);
+      const MatrixX& X = states[e];
+      for (long t = 0; t < X.rows(); ++t) sum += X.row(t).transpose(), sum2 += X.row(t).transpose().cwiseAbs2();
+      p[width - 1] = static_cast<double>(X.rows());
+      for (long k = d; k + shortest < X.rows(); ++k) {
+        for (int lag = 0; lag <= d; ++lag) x_aug.segment(lag * n, n) = X.row(k - lag).transpose();
+        VectorX z = model.Lift(x_aug);
+        const long steps = std::min<long>(longest, X.rows() - 1 - k);
+        for (long j = 0; j < steps; ++j) {
+          z = model.StepLifted(z, inputs[e].row(k + j).transpose());
+          if (slot[j + 1].empty()) continue;
+          const VectorX predicted = model.C() * z;
+          const VectorX truth = X.row(k + j + 1).transpose();
+          for (size_t i : slot[j + 1]) {
+            sse.col(static_cast<long>(i)) += (predicted - truth).cwiseAbs2();
+            ++windows[i];
+            if (sink) sink(e, k, horizons[i], predicted, truth);
+          }
         }
       }
     }
+  };
+  // Distributed, a failure on any rank is every rank's (core/dist.hpp); else no collective at all
+  // (select and tune call this inside one rank's share).
+  if (distributed) {
+    dist::Checked(predict);
+    partial = dist::BroadcastFromRoot(dist::GatherToRoot(partial));
+  } else {
+    predict();
+  }
+  std::vector<VectorX> sse(H, VectorX::Zero(n));
+  std::vector<long> windows(H, 0);
+  VectorX sum = VectorX::Zero(n), sum2 = VectorX::Zero(n);
+  long samples = 0;
+  for (size_t e = 0; e < states.size(); ++e) {
+    const double* p = partial.data() + e * width;
+    for (size_t i = 0; i < H; ++i) {
+      sse[i] += Eigen::Map<const VectorX>(p + i * n, n);
+      windows[i] += static_cast<long>(p[H * n + i]);
+    }
+    sum += Eigen::Map<const VectorX>(p + H * n + H, n);
+    sum2 += Eigen::Map<const VectorX>(p + H * n + H + n, n);
+    samples += static_cast<long>(p[width - 1]);
   }
   KOOPCTL_THROW_UNLESS(windows[std::min_element(horizons.begin(), horizons.end()) - horizons.begin()] > 0,
                        src << ": horizon: " << shortest << " steps (plus delay " << d

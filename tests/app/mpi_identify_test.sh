@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# `koopctl identify` under MPI (ctest, when built with KOOPCTL_MPI).
+# `koopctl identify` and `koopctl validate` under MPI (ctest, when built with KOOPCTL_MPI).
 #   mpi_identify_test.sh same|fail MPIEXEC NUMPROC_FLAG KOOPCTL SOURCE_DIR SCRATCH
 # same: the recommended lift (problems/arm_identify.json) on the paper's training and test CSVs
 #       (50 episodes: 50 chunks, more than one wave of the chunk tree), by mpiexec -np 2 and -np 3,
 #       writes the same model bytes as one process (--threads 1) and as --threads 2, wall times
-#       aside (fit.timing, fit.seconds: the one part of a model that differs between runs).
+#       aside (fit.timing, fit.seconds: the one part of a model that differs between runs); and
+#       validate of that model on the test CSV at 1, 10 and 50 steps writes the same report bytes.
 # fail: a bad config, a data file missing on one rank only, and ranks that read different data
-#       exit 2 under mpiexec with koopctl's one line (once), write nothing, and do not hang.
+#       exit 2 under mpiexec with koopctl's one line (once), write nothing, and do not hang; so
+#       does validate with a data file missing on one rank.
 set -u
 mode=$1 mpiexec=$2 np=$3 koopctl=$4 src=$5 scratch=$6
 config=$src/problems/arm_identify.json
@@ -42,6 +44,15 @@ if [ "$mode" = same ]; then
     cmp -s "$scratch/serial.json.stripped" "$scratch/$d.json.stripped" || fail "$d differs from one process"
   done
   echo "mpi_identify_test: same model bytes for 1 process, --threads 2, -np 2, -np 3"
+  # validate: a block of the test episodes per rank, the sums added in episode order.
+  val=(validate "$scratch/serial.json" "${data[1]}" --horizon 1,10,50)
+  "$koopctl" "${val[@]}" --out "$scratch/val_serial.json" || fail "serial validate failed"
+  for n in 2 3; do
+    timeout 120 "$mpiexec" "${flags[@]}" "$np" "$n" "$koopctl" "${val[@]}" --out "$scratch/val_np$n.json" \
+      2> "$scratch/val_np$n.err" || fail "validate -np $n failed: $(cat "$scratch/val_np$n.err")"
+    cmp -s "$scratch/val_serial.json" "$scratch/val_np$n.json" || fail "validate -np $n differs from one process"
+  done
+  echo "mpi_identify_test: same validate report bytes for 1 process, -np 2, -np 3"
   exit 0
 fi
 
@@ -80,4 +91,11 @@ head -n 20001 "${data[0]}" > "$scratch/node1/train.csv"
 expect_failure different_data "every rank must read the same data" "$mpiexec" "${flags[@]}" \
   "$np" 1 -wdir "$scratch/node0" "$koopctl" "${run[@]}" --out "$scratch/different_data.json" : \
   "$np" 1 -wdir "$scratch/node1" "$koopctl" "${run[@]}" --out "$scratch/different_data.json"
+# validate, the test data missing on rank 1.
+"$koopctl" identify "${data[1]}" --config "$config" --quiet --out "$scratch/node0/model.json" || fail "identify for validate failed"
+rm "$scratch/node1/test.csv"
+vrun=(validate "$scratch/node0/model.json" test.csv --horizon 10)
+expect_failure validate_missing "test.csv" "$mpiexec" "${flags[@]}" \
+  "$np" 1 -wdir "$scratch/node0" "$koopctl" "${vrun[@]}" --out "$scratch/validate_missing.json" : \
+  "$np" 1 -wdir "$scratch/node1" "$koopctl" "${vrun[@]}" --out "$scratch/validate_missing.json"
 echo "mpi_identify_test: failures exit 2, name the failure once and write nothing"

@@ -45,8 +45,10 @@ using PredictionSink =
     std::function<void(size_t episode, long start, int horizon, const VectorX& predicted, const VectorX& truth)>;
 
 ValidationResult Validate(const KoopmanModel& model, const Trajectories& data, int horizon);
+/// `distributed` (under mpirun; every rank holds the same data, and no sink): each rank predicts a
+/// block of the episodes, and every rank gets the whole result, the same bits as one process.
 ValidationResult Validate(const KoopmanModel& model, const Trajectories& data, const std::vector<int>& horizons,
-                          const PredictionSink& sink = {});
+                          const PredictionSink& sink = {}, bool distributed = false);
 
 /// "10", "1,10,50" or "1:50" (every integer from 1 to 50; "a:b:s" steps by s). Throws InputError
 /// naming `key` for anything else or a horizon < 1.
