@@ -12,6 +12,10 @@
 #include "koopctl/core/types.hpp"
 #include "koopctl/koopman/config.hpp"
 
+namespace koopctl::koopman {
+class Dictionary;
+}  // namespace koopctl::koopman
+
 namespace koopctl::koopman::internal {
 
 struct Snapshots {
@@ -60,6 +64,9 @@ struct ControlFitInput {
   const std::vector<MatrixX>& states;
   int delay;
   const MatrixX& C;
+  /// The input_product terms of φ (null or empty: none); the multi-step fit feeds them back from
+  /// the predicted state, as validate does.
+  const Dictionary* input_lift = nullptr;
 };
 
 /// After the one-step fit `fit`: the multi-step objective and/or the stability constraint

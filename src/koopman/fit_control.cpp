@@ -8,6 +8,7 @@
 #include "fit_lbfgs.hpp"
 #include "fit_stability.hpp"
 #include "koopctl/core/error.hpp"
+#include "koopctl/koopman/dictionary.hpp"
 
 namespace koopctl::koopman::internal {
 namespace {
@@ -73,19 +74,26 @@ LbfgsReport Minimize(const FitObjective& objective, const ControlFitInput& in, b
 // The multi-step fit from (A, B); with stability "parametrized" under the stable map.
 nlohmann::json FitMultiStep(const ControlFitInput& in, MatrixX* A, MatrixX* B, bool* converged) {
   const IdentifyConfig& c = in.config;
+  const int H = c.horizon_steps();
   const double lambda = in.lambda_sum / static_cast<double>(std::max(1L, in.s.pairs));
-  MultiStepObjective objective(in.s, in.states, in.delay, MakeWindows(in.s, c.horizon_steps(), c.window_stride()),
-                               in.C, MatrixX::Ones(c.horizon_steps(), in.C.rows()), in.d, lambda);
-  nlohmann::json j = {{"horizon", c.horizon_steps()}, {"stride", c.window_stride()},
-                      {"weighting", ToString(c.horizon_weighting())}, {"windows", objective.windows()}};
-  const MatrixX mse = objective.HorizonMse(*A, *B);
-  objective.set_weights(HorizonWeights(mse, StateVariance(in.states), c.horizon_weighting()));
+  const bool fed_back = in.input_lift && in.input_lift->size() > 0;
+  // The objective over the first `h` steps of the horizon (h < H only to reach H, see below).
+  const auto objective_at = [&](int h, MatrixX weights) {
+    return MultiStepObjective(in.s, in.states, in.delay, MakeWindows(in.s, h, c.window_stride()), in.C,
+                              std::move(weights), in.d, lambda, in.input_lift);
+  };
+  MultiStepObjective objective = objective_at(H, MatrixX::Ones(H, in.C.rows()));
+  nlohmann::json j = {{"horizon", H}, {"stride", c.window_stride()},
+                      {"weighting", ToString(c.horizon_weighting())}, {"windows", objective.windows()},
+                      {"input_features", fed_back ? "from the predicted state (as validate)" : "recorded"}};
+  const MatrixX weights = HorizonWeights(objective.HorizonMse(*A, *B), StateVariance(in.states), c.horizon_weighting());
+  objective.set_weights(weights);
   const bool stable = c.stability && c.stability->method == StabilityMethod::kParametrized;
   const double rho = c.stability ? c.stability->max_spectral_radius : 0;
-  double start_cost = 0;
+  double cost = 0;
   // A one-step model whose rollouts overflow cannot start L-BFGS: start from it clipped to ρ = 1
   // (or inside the constraint), with B refitted in closed form.
-  const bool overflow = !objective.Evaluate(*A, *B, &start_cost, nullptr, nullptr);
+  const bool overflow = !objective.Evaluate(*A, *B, &cost, nullptr, nullptr);
   const double start_rho = stable ? rho * (1 - kStartMargin) : overflow ? 1.0 : INFINITY;
   if (SpectralRadius(*A) > start_rho) {
     *A = ClipEigenvalues(*A, start_rho);
@@ -94,7 +102,29 @@ nlohmann::json FitMultiStep(const ControlFitInput& in, MatrixX* A, MatrixX* B, b
   } else {
     j["start"] = "closed form";
   }
-  const LbfgsReport r = Minimize(objective, in, stable, A, B);
+  // With fed-back input features ρ(A) does not bound the rollout, and the start may still
+  // overflow within H. Then the horizon is reached by continuation: fit the longest h at which
+  // the start's rollouts stay finite (halving from H), then double h from each fit, halving the
+  // step back where the previous fit overflows at the next h.
+  int h = H, done = 0;
+  while (h > 1 && !objective_at(h, weights.topRows(h)).Evaluate(*A, *B, &cost, nullptr, nullptr)) h /= 2;
+  nlohmann::json stages = nlohmann::json::array();
+  LbfgsReport r;
+  while (true) {
+    const MultiStepObjective stage = objective_at(h, weights.topRows(h));
+    r = Minimize(stage, in, stable, A, B);
+    done = h;
+    if (h < H) stages.push_back({{"horizon", h}, {"lbfgs", r.ToJson()}});
+    if (h == H) break;
+    int next = std::min(2 * h, H);
+    while (next > done + 1 && !objective_at(next, weights.topRows(next)).Evaluate(*A, *B, &cost, nullptr, nullptr))
+      next = done + (next - done) / 2;
+    if (!objective_at(next, weights.topRows(next)).Evaluate(*A, *B, &cost, nullptr, nullptr))
+      throw RunError(c.source + ": multi_step: the fitted model's rollouts overflow at " + std::to_string(next) +
+                     " steps (fitted up to " + std::to_string(done) + " of horizon " + std::to_string(H) + ")");
+    h = next;
+  }
+  if (!stages.empty()) j["continuation"] = std::move(stages);
   j["lbfgs"] = r.ToJson();
   *converged = r.converged;
   return j;

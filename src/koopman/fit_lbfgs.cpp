@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "koopctl/core/error.hpp"
+#include "koopctl/koopman/dictionary.hpp"
 
 namespace koopctl::koopman::internal {
 
@@ -46,13 +47,39 @@ Windows MakeWindows(const Snapshots& s, int horizon, int stride) {
 }
 
 MultiStepObjective::MultiStepObjective(const Snapshots& s, const std::vector<MatrixX>& states, int delay,
-                                       Windows windows, MatrixX C, MatrixX weights, VectorX d, double lambda)
+                                       Windows windows, MatrixX C, MatrixX weights, VectorX d, double lambda,
+                                       const Dictionary* input_lift)
     : s_(s), states_(states), delay_(delay), windows_(std::move(windows)), C_(std::move(C)),
-      weights_(std::move(weights)), d_(std::move(d)), lambda_(lambda) {
+      weights_(std::move(weights)), d_(std::move(d)), lambda_(lambda),
+      input_lift_(input_lift && input_lift->size() > 0 ? input_lift : nullptr) {
+  KOOPCTL_DEMAND(fed_back() <= s_.q);
   // A chunk holds ẑ and φ of its windows at every step: keep that near 16 MB, so chunks fit in
   // cache-sized pieces and the thread count never changes how windows are grouped.
   const double per_window = 8.0 * (windows_.horizon + 1) * (s_.p + s_.q);
   chunk_ = std::max(32L, static_cast<long>(16e6 / per_window));
+}
+
+int MultiStepObjective::fed_back() const { return input_lift_ ? input_lift_->size() : 0; }
+
+void MultiStepObjective::FeedBack(const MatrixX& z, MatrixX* phi) const {
+  const int r = fed_back(), inputs = s_.q - r;
+  const MatrixX x = C_ * z;
+  for (long j = 0; j < z.cols(); ++j)
+    input_lift_->DoLift(x.col(j).data(), phi->col(j).data(), phi->col(j).data() + inputs);
+}
+
+MatrixX MultiStepObjective::FeedBackAdjoint(const MatrixX& z, const MatrixX& phi, const MatrixX& B,
+                                            const MatrixX& lambda) const {
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const int r = fed_back(), n = static_cast<int>(C_.rows());
+  const MatrixX x = C_ * z, bl = B.rightCols(r).transpose() * lambda;
+  MatrixX v(n, z.cols());
+  RowMajor jac(r, n);
+  for (long j = 0; j < z.cols(); ++j) {
+    KOOPCTL_DEMAND(input_lift_->DoJacobian(x.col(j).data(), phi.col(j).data(), jac.data()));
+    v.col(j).noalias() = jac.transpose() * bl.col(j);
+  }
+  return C_.transpose() * v;
 }
 
 double MultiStepObjective::Chunk(long chunk, const MatrixX& A, const MatrixX& B, MatrixX* dA, MatrixX* dB,
@@ -67,10 +94,13 @@ double MultiStepObjective::Chunk(long chunk, const MatrixX& A, const MatrixX& B,
     for (int h = 0; h < H; ++h) phi[h].col(j) = f.col(k + h).tail(q);
   }
   for (int h = 1; h <= H; ++h) {
+    if (input_lift_) FeedBack(z[h - 1], &phi[h - 1]);
     z[h].noalias() = A * z[h - 1];
     if (q > 0) z[h].noalias() += B * phi[h - 1];
   }
-  if (!z[H].allFinite()) return std::numeric_limits<double>::infinity();
+  // An overflowed rollout has no cost; its per-horizon MSE keeps the finite early steps (the
+  // weights' raw material), the later ones go non-finite on their own.
+  if (!z[H].allFinite() && !mse) return std::numeric_limits<double>::infinity();
   // Backward: the error at each step, the cost and, for the gradient, the adjoint Λ.
   const double g_scale = -2.0 / (static_cast<double>(windows()) * H);
   double cost = 0;
@@ -85,7 +115,12 @@ double MultiStepObjective::Chunk(long chunk, const MatrixX& A, const MatrixX& B,
     cost += (weighted.array() * err.array()).sum();
     if (mse) mse->row(h - 1) += err.rowwise().squaredNorm().transpose();
     if (!dA) continue;
-    lambda = (A.transpose() * lambda).eval();
+    // Λ_{h+1} -> Λ_h (Λ_{H+1} = 0): through A, and through φ_h = φ(C ẑ_h, u) when fed back.
+    if (h < H) {
+      MatrixX next = A.transpose() * lambda;
+      if (input_lift_) next += FeedBackAdjoint(z[h], phi[h], B, lambda);
+      lambda = std::move(next);
+    }
     lambda.noalias() += g_scale * (C_.transpose() * weighted);
     dA->noalias() += lambda * z[h - 1].transpose();
     if (q > 0) dB->noalias() += lambda * phi[h - 1].transpose();
@@ -118,8 +153,7 @@ MatrixX MultiStepObjective::HorizonMse(const MatrixX& A, const MatrixX& B) const
   std::vector<MatrixX> parts(chunks);
   tbb::parallel_for(0L, chunks, [&](long c) {
     parts[c].setZero(windows_.horizon, C_.rows());
-    if (!std::isfinite(Chunk(c, A, B, nullptr, nullptr, &parts[c])))
-      parts[c].setConstant(std::numeric_limits<double>::infinity());
+    Chunk(c, A, B, nullptr, nullptr, &parts[c]);
   });
   MatrixX mse = MatrixX::Zero(windows_.horizon, C_.rows());
   for (const auto& part : parts) mse += part;

@@ -14,6 +14,10 @@
 
 #include "fit.hpp"
 
+namespace koopctl::koopman {
+class Dictionary;
+}  // namespace koopctl::koopman
+
 namespace koopctl::koopman::internal {
 
 /// A smooth cost J(A, B) with its gradient. Evaluate returns false for a non-finite cost (a
@@ -57,12 +61,19 @@ Windows MakeWindows(const Snapshots& s, int horizon, int stride);
 /// the rollout: Λ_H = G_H, Λ_h = G_h + Aᵀ Λ_{h+1} with G_h = ∂J/∂ẑ_h = -(2/(MH)) Cᵀ (w_h ∘ E_h), and
 /// ∂J/∂A = Σ_h Λ_h ẑ_{h-1}ᵀ, ∂J/∂B = Σ_h Λ_h φ_{k+h-1}ᵀ. Chunks run on oneTBB and are summed in
 /// their fixed order, so the result is the same bits for any thread count.
+///
+/// With an input lift ψ_u (input_product terms), φ is rolled forward as validate does: φ_h =
+/// [u_{k+h}, ψ_u(C ẑ_h) ⊗ u_{k+h}] from the predicted state, not the recorded one, and the adjoint
+/// carries its Jacobian: Λ_h = G_h + (A + B Φ'_h C)ᵀ Λ_{h+1}, Φ'_h = ∂φ/∂x at (C ẑ_h, u_{k+h}),
+/// per window (Dictionary::DoJacobian).
 class MultiStepObjective final : public FitObjective {
  public:
   /// `states[e]` is episode e's samples x n; `delay` the lift's lags (feature column k is sample
   /// k + delay). `weights` H x n (see HorizonWeights), `d` and `lambda` the ridge term's.
+  /// `input_lift` (null or empty: φ as recorded) gives the last input_lift->size() rows of φ; the
+  /// rows before them are the recorded inputs u. It must provide DoJacobian.
   MultiStepObjective(const Snapshots& s, const std::vector<MatrixX>& states, int delay, Windows windows, MatrixX C,
-                     MatrixX weights, VectorX d, double lambda);
+                     MatrixX weights, VectorX d, double lambda, const Dictionary* input_lift = nullptr);
   bool Evaluate(const MatrixX& A, const MatrixX& B, double* cost, MatrixX* dA, MatrixX* dB) const override;
   /// Mean over windows of E_h² per horizon and state (H x n): the weights' raw material.
   MatrixX HorizonMse(const MatrixX& A, const MatrixX& B) const;
@@ -73,6 +84,11 @@ class MultiStepObjective final : public FitObjective {
   // One chunk of windows: its weighted sum of squares (unnormalized) and, if asked, the gradient
   // parts; `mse` (H x n, summed E²) if not null.
   double Chunk(long chunk, const MatrixX& A, const MatrixX& B, MatrixX* dA, MatrixX* dB, MatrixX* mse) const;
+  // The input-lifted rows of φ (the last r) from the predicted states C z, per column.
+  void FeedBack(const MatrixX& z, MatrixX* phi) const;
+  // Cᵀ Φ'ᵀ (Bᵀ Λ) per column: the adjoint's path through the fed-back features.
+  MatrixX FeedBackAdjoint(const MatrixX& z, const MatrixX& phi, const MatrixX& B, const MatrixX& lambda) const;
+  int fed_back() const;
   const Snapshots& s_;
   const std::vector<MatrixX>& states_;
   int delay_;
@@ -80,6 +96,7 @@ class MultiStepObjective final : public FitObjective {
   MatrixX C_, weights_;
   VectorX d_;
   double lambda_;
+  const Dictionary* input_lift_;
   long chunk_ = 1;
 };
 

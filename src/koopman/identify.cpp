@@ -266,7 +266,8 @@ IdentifyResult Identify(const Trajectories& data, const IdentifyConfig& config) 
   MatrixX C = FitOutputMap(*l.lift, sums, &c_how);
   if (config.multi_step() || config.stability) {
     const VectorX d = scale.size() ? scale : VectorX(VectorX::Ones(data_pairs.regressors()));
-    internal::FitForControl({*s, gram, cross, config, lambda_sum, d, l.states(), l.lift->delay(), C}, &fit);
+    internal::FitForControl({*s, gram, cross, config, lambda_sum, d, l.states(), l.lift->delay(), C, l.input_lift.get()},
+                             &fit);
   }
   timing["solve_s"] = lap();
   double sse = 0;

@@ -6,6 +6,12 @@
 #include <cmath>
 
 #include "../../src/koopman/fit_lbfgs.hpp"
+#include "koopctl/koopman/dictionaries/basic.hpp"
+#include "koopctl/koopman/dictionaries/concatenation.hpp"
+#include "koopctl/koopman/dictionaries/input_product.hpp"
+#include "koopctl/koopman/dictionaries/polynomial.hpp"
+#include "koopctl/koopman/dictionaries/rbf.hpp"
+#include "koopctl/koopman/dictionaries/trig.hpp"
 #include "test_data.hpp"
 
 namespace koopctl::koopman {
@@ -270,6 +276,142 @@ TEST(Robust, IrlsRecoversTheCleanSystemWithEitherWeights) {
   // 1e-6: IRLS stops at a 1e-10 relative change of the objective, not at the exact fixed point.
   EXPECT_LT(testing::RelativeError(MatrixX(W.topRows(3).transpose()), Ah), 1e-6);
   EXPECT_LT(testing::RelativeError(MatrixX(W.bottomRows(2).transpose()), Bh), 1e-6);
+}
+
+}  // namespace
+}  // namespace koopctl::koopman
+
+// The multi-step fit with input_product terms (issue 18, must-show 1, second part): φ is rolled
+// forward from the predicted state as validate does, and the adjoint carries ∂φ/∂x.
+namespace koopctl::koopman {
+namespace {
+
+using testing::Config;
+using testing::LinearData;
+using testing::RandomMatrix;
+using testing::RandomStable;
+
+// Central differences of a dictionary at x (step 1e-6): O(1e-12) truncation, O(1e-10) rounding.
+double JacobianError(const Dictionary& dict, const VectorX& x, const VectorX& u) {
+  const int n = dict.state_dim(), r = dict.size();
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(r, n);
+  EXPECT_TRUE(dict.DoJacobian(x.data(), u.data(), jac.data())) << dict.type();
+  MatrixX fd(r, n);
+  VectorX up(r), down(r), xp = x;
+  for (int a = 0; a < n; ++a) {
+    const double h = 1e-6 * (1 + std::abs(x[a]));
+    xp[a] = x[a] + h;
+    dict.DoLift(xp.data(), u.data(), up.data());
+    xp[a] = x[a] - h;
+    dict.DoLift(xp.data(), u.data(), down.data());
+    xp[a] = x[a];
+    fd.col(a) = (up - down) / (2 * h);
+  }
+  return (MatrixX(jac) - fd).norm() / fd.norm();
+}
+
+TEST(DictionaryJacobian, MatchesCentralDifferencesForEveryStateType) {
+  std::mt19937_64 rng(90);
+  const std::vector<std::string> names = testing::Names("x", 3);
+  const VectorX x = RandomMatrix(3, 1, rng), u = RandomMatrix(2, 1, rng);
+  std::vector<std::shared_ptr<const Dictionary>> items = {
+      std::make_shared<IdentityDictionary>(names),
+      std::make_shared<MonomialDictionary>(names, 3),
+      std::make_shared<HermiteDictionary>(names, 3, VectorX::Constant(3, 0.2), VectorX::Constant(3, 0.7)),
+      std::make_shared<TrigDictionary>(names, std::vector<int>{0, 2}, std::vector<std::pair<int, int>>{{0, 2}, {1, 1}}),
+      std::make_shared<RbfDictionary>(names, RbfKernel::kThinPlate, 0.8, RandomMatrix(4, 3, rng)),
+      std::make_shared<RbfDictionary>(names, RbfKernel::kGaussian, 1.3, RandomMatrix(4, 3, rng)),
+      std::make_shared<RbfDictionary>(names, RbfKernel::kMultiquadric, 0.5, RandomMatrix(4, 3, rng))};
+  for (const auto& item : items) EXPECT_LT(JacobianError(*item, x, u), 1e-7) << item->type();
+  // The constant's Jacobian is exactly zero (no differences to compare with).
+  const ConstantDictionary constant(3);
+  double c[3] = {1, 1, 1};
+  EXPECT_TRUE(constant.DoJacobian(x.data(), nullptr, c));
+  EXPECT_EQ(Eigen::Map<VectorX>(c, 3).norm(), 0.0);
+  // input_product over a concatenation: u_i ∂ψ_j/∂x.
+  items.push_back(std::make_shared<ConstantDictionary>(3));
+  const InputProductDictionary product(std::make_unique<ConcatenatedDictionary>(3, items), testing::Names("u", 2));
+  EXPECT_LT(JacobianError(product, x, u), 1e-7);
+}
+
+// x = identity lift of 3 states, 2 inputs; φ = [u, ψ_u(x) ⊗ u] with ψ_u = trig + Hermite 2.
+struct FedBackCase {
+  Trajectories data;
+  internal::Snapshots s;
+  std::shared_ptr<const ConcatenatedDictionary> input_lift;
+  MatrixX A, B;
+  VectorX d;
+};
+
+FedBackCase FedBack() {
+  std::mt19937_64 rng(91);
+  FedBackCase c;
+  const MatrixX A = RandomStable(3, rng, 0.9), B = RandomMatrix(3, 2, rng, 0.5);
+  c.data = LinearData(A, B, 3, 25, 92, 0.05);
+  const std::vector<std::string> names = testing::Names("x", 3);
+  std::vector<std::shared_ptr<const Dictionary>> inner = {
+      std::make_shared<TrigDictionary>(names, std::vector<int>{1}, std::vector<std::pair<int, int>>{}),
+      std::make_shared<HermiteDictionary>(names, 2, VectorX::Zero(3), VectorX::Ones(3))};
+  c.input_lift = std::make_shared<ConcatenatedDictionary>(
+      3, std::vector<std::shared_ptr<const Dictionary>>{std::make_shared<InputProductDictionary>(
+             std::make_unique<ConcatenatedDictionary>(3, inner), testing::Names("u", 2))});
+  const int r = c.input_lift->size();
+  c.s.p = 3;
+  c.s.q = 2 + r;
+  for (size_t e = 0; e < c.data.states.size(); ++e) {
+    const MatrixX& X = c.data.states[e];
+    const MatrixX& U = c.data.inputs[e];
+    MatrixX f(c.s.p + c.s.q, X.rows());
+    for (long k = 0; k < X.rows(); ++k) {
+      f.col(k).head(3) = X.row(k).transpose();
+      f.col(k).segment(3, 2) = U.row(k).transpose();
+      const VectorX xk = X.row(k).transpose(), uk = U.row(k).transpose();
+      c.input_lift->DoLift(xk.data(), uk.data(), &f(5, k));
+    }
+    c.s.pairs += f.cols() - 1;
+    c.s.features.push_back(std::move(f));
+  }
+  c.A = A + RandomMatrix(3, 3, rng, 0.05);
+  c.B = MatrixX::Zero(3, c.s.q);
+  c.B.leftCols(2) = B;
+  c.B.rightCols(r) = RandomMatrix(3, r, rng, 0.05);
+  c.d = (RandomMatrix(c.s.q + 3, 1, rng).array().abs() + 0.5).matrix();
+  return c;
+}
+
+TEST(MultiStep, FedBackGradientMatchesCentralDifferences) {
+  const FedBackCase c = FedBack();
+  std::mt19937_64 rng(93);
+  const MatrixX weights = (RandomMatrix(6, 3, rng).array().abs() + 0.1).matrix();
+  const internal::MultiStepObjective objective(c.s, c.data.states, 0, internal::MakeWindows(c.s, 6, 2),
+                                               MatrixX::Identity(3, 3), weights, c.d, 1e-3, c.input_lift.get());
+  const internal::FreeParametrization free(&objective, c.d, 3, c.s.q);
+  EXPECT_LT(GradientError(free, free.FromModel(c.A, c.B)), 1e-6);
+  // The feedback matters: with φ as recorded the objective differs.
+  const internal::MultiStepObjective recorded(c.s, c.data.states, 0, internal::MakeWindows(c.s, 6, 2),
+                                              MatrixX::Identity(3, 3), weights, c.d, 1e-3);
+  double j_fed = 0, j_recorded = 0;
+  ASSERT_TRUE(objective.Evaluate(c.A, c.B, &j_fed, nullptr, nullptr));
+  ASSERT_TRUE(recorded.Evaluate(c.A, c.B, &j_recorded, nullptr, nullptr));
+  EXPECT_GT(std::abs(j_fed - j_recorded), 1e-6 * j_recorded);
+}
+
+// The fit's per-horizon error is validate's: the same model scored both ways at H.
+TEST(MultiStep, FedBackRolloutIsTheOneValidateScores) {
+  const FedBackCase c = FedBack();
+  const int H = 7;
+  DictionaryList list;
+  list.specs.push_back(IdentityDictionary(c.data.state_names).Spec());
+  for (const auto& item : c.input_lift->items()) list.specs.push_back(item->Spec());
+  const KoopmanModel model(Method::kEdmdc, c.data.dt, c.data.state_names, c.data.input_names, list, c.A, c.B,
+                           MatrixX::Identity(3, 3));
+  const internal::MultiStepObjective objective(c.s, c.data.states, 0, internal::MakeWindows(c.s, H, 1),
+                                               model.C(), MatrixX::Ones(H, 3), VectorX::Ones(c.s.q + 3), 0,
+                                               c.input_lift.get());
+  const VectorX mse = objective.HorizonMse(model.A(), model.B()).row(H - 1).transpose();
+  const ValidationResult v = Validate(model, c.data, H);
+  ASSERT_EQ(v.windows, objective.windows());
+  EXPECT_LT((v.rmse.cwiseAbs2() - mse).norm(), 1e-12 * mse.norm());
 }
 
 }  // namespace

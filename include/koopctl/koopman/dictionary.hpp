@@ -59,6 +59,12 @@ class Dictionary {
 
   /// Unchecked hot-loop form: x has n (delay() + 1) entries, u has input_dim() entries.
   virtual void DoLift(const double* x, const double* u, double* out) const = 0;
+
+  /// ∂ψ/∂x_k at (x̃, u): writes size() x n entries, row-major (jac[j * n + a] = ∂out_j/∂x_k[a]),
+  /// and returns true; false (nothing written) where it is not provided (delay, which reads past
+  /// samples). The multi-step fit reads it for the input_product features it rolls forward from
+  /// the predicted state (fit_lbfgs.hpp). Unchecked, like DoLift.
+  virtual bool DoJacobian(const double* /*x*/, const double* /*u*/, double* /*jac*/) const { return false; }
 };
 
 /// What a dictionary may need when it is built.

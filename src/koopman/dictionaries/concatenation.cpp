@@ -50,6 +50,14 @@ void ConcatenatedDictionary::DoLift(const double* x, const double* u, double* ou
   }
 }
 
+bool ConcatenatedDictionary::DoJacobian(const double* x, const double* u, double* jac) const {
+  for (const auto& item : items_) {
+    if (!item->DoJacobian(x, u, jac)) return false;
+    jac += static_cast<size_t>(item->size()) * state_dim_;
+  }
+  return true;
+}
+
 namespace internal {
 
 std::unique_ptr<ConcatenatedDictionary> BuildList(const DictionaryList& list, const DictionaryContext& context) {

@@ -36,6 +36,18 @@ void InputProductDictionary::DoLift(const double* x, const double* u, double* ou
     for (int i = 0; i < m; ++i) out[j * m + i] = scratch[j] * u[i];
 }
 
+bool InputProductDictionary::DoJacobian(const double* x, const double* u, double* jac) const {
+  // ∂(ψ_j(x) u_i)/∂x = u_i ∂ψ_j/∂x.
+  const int n = state_dim(), m = input_dim();
+  thread_local std::vector<double> inner;
+  inner.resize(static_cast<size_t>(inner_->size()) * n);
+  if (!inner_->DoJacobian(x, u, inner.data())) return false;
+  for (int j = 0; j < inner_->size(); ++j)
+    for (int i = 0; i < m; ++i)
+      for (int a = 0; a < n; ++a) jac[(static_cast<size_t>(j) * m + i) * n + a] = inner[j * n + a] * u[i];
+  return true;
+}
+
 namespace internal {
 
 std::unique_ptr<Dictionary> Build(const InputProductSpec& spec, const DictionaryContext& context) {

@@ -1,7 +1,9 @@
 #include "koopctl/koopman/dictionaries/polynomial.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <vector>
 
 #include "koopctl/core/error.hpp"
 #include "builders.hpp"
@@ -92,6 +94,27 @@ void MonomialDictionary::DoLift(const double* x, const double*, double* out) con
     out[j] = (parent_[j] < 0 ? 1.0 : out[parent_[j]]) * x[variable_[j]];
 }
 
+bool MonomialDictionary::DoJacobian(const double* x, const double* u, double* jac) const {
+  // The product rule along the same parent chain: ∂(m_parent x_v) = ∂m_parent x_v + m_parent e_v.
+  const int n = state_dim();
+  thread_local std::vector<double> value;
+  value.resize(parent_.size());
+  DoLift(x, u, value.data());
+  for (size_t j = 0; j < parent_.size(); ++j) {
+    double* row = jac + j * n;
+    const int v = variable_[j];
+    if (parent_[j] < 0) {
+      std::fill(row, row + n, 0.0);
+      row[v] = 1.0;
+      continue;
+    }
+    const double* parent = jac + static_cast<size_t>(parent_[j]) * n;
+    for (int a = 0; a < n; ++a) row[a] = parent[a] * x[v];
+    row[v] += value[parent_[j]];
+  }
+  return true;
+}
+
 HermiteDictionary::HermiteDictionary(std::vector<std::string> state_names, int degree, VectorX mean, VectorX std)
     : state_names_(std::move(state_names)), degree_(degree), mean_(std::move(mean)), std_(std::move(std)) {
   KOOPCTL_DEMAND(mean_.size() == state_dim() && std_.size() == state_dim());
@@ -137,6 +160,31 @@ void HermiteDictionary::DoLift(const double* x, const double*, double* out) cons
     for (int i = 0; i < n; ++i) p *= table[static_cast<size_t>(i) * (d + 1) + alphas_[j][i]];
     out[j] = p;
   }
+}
+
+bool HermiteDictionary::DoJacobian(const double* x, const double*, double* jac) const {
+  // ∂/∂x_a Π_i He_{α_i}(ξ_i) = He'_{α_a}(ξ_a) / std_a Π_{i≠a} He_{α_i}(ξ_i), He'_k = k He_{k-1}.
+  const int n = state_dim(), d = degree_;
+  thread_local std::vector<double> table;
+  table.assign(static_cast<size_t>(n) * (d + 1), 0.0);
+  for (int i = 0; i < n; ++i) {
+    const double xi = (x[i] - mean_[i]) / std_[i];
+    double* h = table.data() + static_cast<size_t>(i) * (d + 1);
+    h[0] = 1.0;
+    if (d >= 1) h[1] = xi;
+    for (int k = 1; k < d; ++k) h[k + 1] = xi * h[k] - k * h[k - 1];
+  }
+  auto he = [&](int i, int k) { return table[static_cast<size_t>(i) * (d + 1) + k]; };
+  for (size_t j = 0; j < alphas_.size(); ++j) {
+    const std::vector<int>& alpha = alphas_[j];
+    for (int a = 0; a < n; ++a) {
+      double p = alpha[a] == 0 ? 0.0 : alpha[a] * he(a, alpha[a] - 1) / std_[a];
+      for (int i = 0; i < n && p != 0.0; ++i)
+        if (i != a) p *= he(i, alpha[i]);
+      jac[j * n + a] = p;
+    }
+  }
+  return true;
 }
 
 namespace internal {

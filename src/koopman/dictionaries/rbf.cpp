@@ -52,6 +52,25 @@ void RbfDictionary::DoLift(const double* x, const double*, double* out) const {
   }
 }
 
+bool RbfDictionary::DoJacobian(const double* x, const double*, double* jac) const {
+  // f(r²) with ∂r²/∂x = 2 (x - c) / width².
+  const int n = state_dim();
+  const Eigen::Map<const VectorX> xv(x, n);
+  const double inv_w2 = 1.0 / (width_ * width_);
+  for (Eigen::Index j = 0; j < centers_t_.cols(); ++j) {
+    const VectorX diff = xv - centers_t_.col(j);
+    const double r2 = diff.squaredNorm() * inv_w2;
+    double df = 0;  // df/dr²
+    switch (kernel_) {
+      case RbfKernel::kThinPlate: df = r2 > 0 ? 0.5 * (std::log(r2) + 1.0) : 0.0; break;
+      case RbfKernel::kGaussian: df = -std::exp(-r2); break;
+      case RbfKernel::kMultiquadric: df = 0.5 / std::sqrt(1.0 + r2); break;
+    }
+    Eigen::Map<VectorX>(jac + j * n, n) = (2.0 * df * inv_w2) * diff;
+  }
+  return true;
+}
+
 MatrixX KMeans(const MatrixX& samples, int k, std::uint64_t seed, int max_iterations) {
   KOOPCTL_DEMAND(k >= 1 && samples.rows() >= k);
   Rng rng(seed);

@@ -44,6 +44,24 @@ void TrigDictionary::DoLift(const double* x, const double*, double* out) const {
   }
 }
 
+bool TrigDictionary::DoJacobian(const double* x, const double*, double* jac) const {
+  const int n = state_dim();
+  std::fill(jac, jac + static_cast<size_t>(size()) * n, 0.0);
+  for (int i : of_) {
+    jac[i] = std::cos(x[i]);
+    jac[n + i] = -std::sin(x[i]);
+    jac += 2 * n;
+  }
+  for (const auto& [a, b] : sums_) {
+    // += : a pair [a, a] is sin(2 x_a).
+    const double c = std::cos(x[a] + x[b]), s = std::sin(x[a] + x[b]);
+    jac[a] += c, jac[b] += c;
+    jac[n + a] -= s, jac[n + b] -= s;
+    jac += 2 * n;
+  }
+  return true;
+}
+
 namespace internal {
 
 std::unique_ptr<Dictionary> Build(const TrigSpec& spec, const DictionaryContext& context) {

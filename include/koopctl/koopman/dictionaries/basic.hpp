@@ -17,6 +17,7 @@ class IdentityDictionary final : public Dictionary {
   DictionarySpec Spec() const override { return {IdentitySpec{}}; }
   int StateIndex(int i) const override { return i; }
   void DoLift(const double* x, const double* u, double* out) const override;
+  bool DoJacobian(const double* x, const double* u, double* jac) const override;
 
  private:
   std::vector<std::string> names_;
@@ -31,6 +32,7 @@ class ConstantDictionary final : public Dictionary {
   std::vector<std::string> names() const override { return {"1"}; }
   DictionarySpec Spec() const override { return {ConstantSpec{}}; }
   void DoLift(const double* x, const double* u, double* out) const override;
+  bool DoJacobian(const double* x, const double* u, double* jac) const override;
 
  private:
   int state_dim_;

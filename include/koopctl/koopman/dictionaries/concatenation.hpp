@@ -21,6 +21,7 @@ class ConcatenatedDictionary final : public Dictionary {
   DictionarySpec Spec() const override;
   int StateIndex(int i) const override;
   void DoLift(const double* x, const double* u, double* out) const override;
+  bool DoJacobian(const double* x, const double* u, double* jac) const override;
   const std::vector<std::shared_ptr<const Dictionary>>& items() const { return items_; }
 
  private:

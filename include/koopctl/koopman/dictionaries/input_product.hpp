@@ -21,6 +21,7 @@ class InputProductDictionary final : public Dictionary {
   std::vector<std::string> names() const override;
   DictionarySpec Spec() const override;
   void DoLift(const double* x, const double* u, double* out) const override;
+  bool DoJacobian(const double* x, const double* u, double* jac) const override;
 
  private:
   std::unique_ptr<ConcatenatedDictionary> inner_;

@@ -31,6 +31,7 @@ class MonomialDictionary final : public Dictionary {
   DictionarySpec Spec() const override { return {MonomialsSpec{degree_}}; }
   int StateIndex(int i) const override;
   void DoLift(const double* x, const double* u, double* out) const override;
+  bool DoJacobian(const double* x, const double* u, double* jac) const override;
 
  private:
   std::vector<std::string> state_names_;
@@ -50,6 +51,7 @@ class HermiteDictionary final : public Dictionary {
   std::vector<std::string> names() const override;
   DictionarySpec Spec() const override;
   void DoLift(const double* x, const double* u, double* out) const override;
+  bool DoJacobian(const double* x, const double* u, double* jac) const override;
 
  private:
   std::vector<std::string> state_names_;

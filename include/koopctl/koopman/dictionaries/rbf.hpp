@@ -25,6 +25,7 @@ class RbfDictionary final : public Dictionary {
   std::vector<std::string> names() const override;
   DictionarySpec Spec() const override;
   void DoLift(const double* x, const double* u, double* out) const override;
+  bool DoJacobian(const double* x, const double* u, double* jac) const override;
   const MatrixX& centers() const { return centers_; }
 
  private:
