@@ -244,6 +244,10 @@ LbfgsReport MinimizeLbfgs(Parametrization* f, std::vector<double>* x, const Lbfg
   // instead of the identity: the objectives here are badly scaled across parameters (weights
   // 1/MSE span ~1e10), and with the identity each restart's first step is mis-sized.
   o.use_approximate_eigenvalue_bfgs_scaling = true;
+  // Rollouts near overflow make the objective steep in a few directions: let the line search
+  // contract far below Ceres' default floor (1e-9 on |step|∞) before it gives up.
+  o.min_line_search_step_size = 1e-20;
+  o.max_num_line_search_step_size_iterations = 60;
   o.logging_type = ceres::SILENT;
   // GradientProblem owns (and deletes) its function: give it a forwarder, so that the caller keeps
   // `f` to map the result back.
@@ -258,6 +262,12 @@ LbfgsReport MinimizeLbfgs(Parametrization* f, std::vector<double>* x, const Lbfg
   r.termination = ceres::TerminationTypeToString(summary.termination_type);
   r.converged = summary.termination_type == ceres::CONVERGENCE;
   r.message = summary.message;
+  // Ceres reports a line search that took no step as CONVERGENCE by the parameter tolerance; away
+  // from a stationary point that is a stall, not convergence.
+  if (r.converged && r.final_cost >= r.initial_cost && r.gradient_max_norm > options.gradient_tolerance) {
+    r.converged = false;
+    r.message += " (no step decreased the objective: stalled, not converged)";
+  }
   if (!summary.IsSolutionUsable()) throw RunError(where + ": the L-BFGS fit failed: " + summary.message);
   return r;
 }
