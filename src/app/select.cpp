@@ -11,6 +11,7 @@
 
 #include "koopctl/app/identify.hpp"
 #include "koopctl/core/csv.hpp"
+#include "koopctl/core/dist.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/core/json_text.hpp"
 #include "koopctl/io/output.hpp"
@@ -164,44 +165,99 @@ double SampleStd(const std::vector<double>& v) {
 
 }  // namespace
 
+// Under MPI (several ranks) every rank reads and checks the input, then takes (candidate, fold)
+// jobs from a dist::Dealer, one per thread at a time; each job's scores go to rank 0 with the
+// job's index, and rank 0 alone ranks, refits the best and writes (the other ranks return null).
+// The failure reported is the lowest failing job's, as one process reports it.
 Json Select(const SelectArgs& args) {
-  std::vector<std::filesystem::path> inputs = args.data;
-  inputs.push_back(args.config);
-  io::GuardOutputs(inputs, {args.out});
-  const Json base = ReadJsonFile(args.config);
-  const std::string source = args.config.string();
-  const auto base_config = koopman::IdentifyConfig::FromJson(base, source);
-  KOOPCTL_THROW_UNLESS(args.folds >= 2, "--folds: expected an integer >= 2, got " << args.folds);
-  KOOPCTL_THROW_UNLESS(args.horizon >= 1, "--horizon: expected an integer >= 1, got " << args.horizon);
-  KOOPCTL_THROW_UNLESS(args.threads >= 0, "--threads: expected an integer >= 1, got " << args.threads);
   std::vector<Grid> grids;
-  for (const auto& g : args.grid) grids.push_back(ParseGrid(g, base, source));
-  CheckGridSize(grids, args.folds);
-  const std::vector<Candidate> candidates = Candidates(grids, base, source);
-  const koopman::Trajectories data =
-      io::ReadTrajectories(args.data, StateColumns(base_config), InputColumns(base_config), base_config.time);
-  long rows = 0;
-  for (const auto& X : data.states) rows = std::max<long>(rows, X.rows());
-  KOOPCTL_THROW_UNLESS(args.horizon < rows, "--horizon " << args.horizon << ": longer than every episode of "
-                                                         << data.source << " (the longest has " << rows << " samples)");
-  KOOPCTL_THROW_UNLESS(static_cast<int>(data.states.size()) >= args.folds,
-                       data.source << ": " << data.states.size() << " episodes for --folds " << args.folds
-                                   << ": a fold is whole episodes, need at least one per fold");
+  std::optional<std::vector<Candidate>> built;
+  std::optional<koopman::Trajectories> read;
+  dist::Checked([&] {
+    std::vector<std::filesystem::path> inputs = args.data;
+    inputs.push_back(args.config);
+    io::GuardOutputs(inputs, {args.out});
+    const Json base = ReadJsonFile(args.config);
+    const std::string source = args.config.string();
+    const auto base_config = koopman::IdentifyConfig::FromJson(base, source);
+    KOOPCTL_THROW_UNLESS(args.folds >= 2, "--folds: expected an integer >= 2, got " << args.folds);
+    KOOPCTL_THROW_UNLESS(args.horizon >= 1, "--horizon: expected an integer >= 1, got " << args.horizon);
+    KOOPCTL_THROW_UNLESS(args.threads >= 0, "--threads: expected an integer >= 1, got " << args.threads);
+    for (const auto& g : args.grid) grids.push_back(ParseGrid(g, base, source));
+    CheckGridSize(grids, args.folds);
+    built.emplace(Candidates(grids, base, source));
+    read.emplace(io::ReadTrajectories(args.data, StateColumns(base_config), InputColumns(base_config), base_config.time));
+    long rows = 0;
+    for (const auto& X : read->states) rows = std::max<long>(rows, X.rows());
+    KOOPCTL_THROW_UNLESS(args.horizon < rows, "--horizon " << args.horizon << ": longer than every episode of "
+                                                           << read->source << " (the longest has " << rows
+                                                           << " samples)");
+    KOOPCTL_THROW_UNLESS(static_cast<int>(read->states.size()) >= args.folds,
+                         read->source << ": " << read->states.size() << " episodes for --folds " << args.folds
+                                      << ": a fold is whole episodes, need at least one per fold");
+  });
+  const std::string source = args.config.string();
+  const std::vector<Candidate>& candidates = *built;
+  const koopman::Trajectories& data = *read;
 
   // Every (candidate, fold) in its own slot: the result does not depend on the schedule.
   const size_t jobs = candidates.size() * static_cast<size_t>(args.folds);
+  const long states = static_cast<long>(data.state_names.size());
   std::vector<Score> scores(jobs);
   const int threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(size_t{0}, jobs, [&](size_t j) {
-      const Candidate& c = candidates[j / args.folds];
-      const int fold = static_cast<int>(j % args.folds);
-      const auto fit = koopman::Identify(Subset(data, args.folds, fold, false), c.parsed);
-      const auto val = koopman::Validate(fit.model, Subset(data, args.folds, fold, true), args.horizon);
-      scores[j] = {val.nrmse.mean(), val.nrmse};
-    });
-  });
+  std::vector<double> mine;  // per job run here: its index, its mean nrmse, its per-state nrmse
+  {
+    dist::Dealer dealer(jobs, static_cast<size_t>(threads));
+    std::exception_ptr error;
+    size_t failed = 0;
+    try {
+      while (const auto chunk = dealer.Next()) {
+        const size_t first = chunk->first, n = chunk->second - first;
+        // Each job's failure in its slot, the lowest one rethrown: the same whatever the timing.
+        std::vector<std::exception_ptr> errors(n);
+        arena.execute([&] {
+          tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+            const size_t j = first + i;
+            try {
+              const Candidate& c = candidates[j / args.folds];
+              const int fold = static_cast<int>(j % args.folds);
+              const auto fit = koopman::Identify(Subset(data, args.folds, fold, false), c.parsed);
+              const auto val = koopman::Validate(fit.model, Subset(data, args.folds, fold, true), args.horizon);
+              scores[j] = {val.nrmse.mean(), val.nrmse};
+            } catch (...) {
+              errors[i] = std::current_exception();
+            }
+          });
+        });
+        for (size_t i = 0; i < n; ++i) {
+          if (!errors[i]) continue;
+          failed = first + i;
+          std::rethrow_exception(errors[i]);
+        }
+        for (size_t j = first; j < first + n; ++j) {
+          KOOPCTL_DEMAND(scores[j].nrmse.size() == states);
+          mine.push_back(static_cast<double>(j));  // exact: job counts are far below 2^53
+          mine.push_back(scores[j].mean_nrmse);
+          mine.insert(mine.end(), scores[j].nrmse.data(), scores[j].nrmse.data() + states);
+        }
+      }
+    } catch (...) {
+      error = std::current_exception();
+      dealer.Stop();
+    }
+    dist::CheckFirst(error, failed);
+  }
+  const std::vector<double> dealt = dist::GatherToRoot(mine);
+  if (!dist::IsRoot()) return nullptr;
+  const size_t record = 2 + static_cast<size_t>(states);
+  KOOPCTL_DEMAND(dealt.size() == jobs * record);
+  for (size_t at = 0; at < dealt.size(); at += record) {
+    const auto j = static_cast<size_t>(dealt[at]);
+    KOOPCTL_DEMAND(j < jobs);
+    scores[j].mean_nrmse = dealt[at + 1];
+    scores[j].nrmse = Eigen::Map<const VectorX>(dealt.data() + at + 2, states);
+  }
 
   Json table = Json::array();
   std::ostringstream csv;

@@ -203,21 +203,29 @@ struct Models {
 };
 
 // Progress on stderr, rank 0 only: one line rewritten in place on a terminal, else a line every
-// tenth of the share.
+// tenth of the runs. With several ranks rank 0 sees its own runs and how far the dealing is, and
+// shows the latter.
 class SweepProgress {
  public:
   SweepProgress(bool show, size_t total, Clock::time_point start)
       : show_(show && dist::IsRoot()), tty_(isatty(fileno(stderr)) != 0), total_(total), start_(start) {}
+  // Ends a line left open on a terminal (with several ranks rank 0 runs only part of the total).
+  void Finish() {
+    if (show_ && tty_ && done_.load() < total_) std::fprintf(stderr, "\n");
+  }
+  // The first pair of the chunk rank 0 took last (main thread).
+  void Dealt(size_t first) { dealt_ = first; }
   void Done() {
-    const size_t done = ++done_;
+    const size_t own = ++done_;
     if (!show_) return;
+    const size_t done = dist::Size() > 1 ? std::max(own, dealt_.load()) : own;
     const size_t step = std::max<size_t>(1, total_ / 10);
     if (!tty_ && done % step != 0 && done != total_) return;
     const std::lock_guard<std::mutex> lock(mutex_);
     const double elapsed = SweepSeconds(start_);
     const double eta = elapsed / static_cast<double>(done) * static_cast<double>(total_ - done);
     std::fprintf(stderr, "%ssweep: run %zu/%zu%s  elapsed %.0f s  ETA %.0f s%s", tty_ ? "\r" : "", done, total_,
-                 dist::Size() > 1 ? " (rank 0's share)" : "", elapsed, eta, tty_ ? "   " : "\n");
+                 dist::Size() > 1 ? " (dealt)" : "", elapsed, eta, tty_ ? "   " : "\n");
     if (tty_ && done == total_) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   }
@@ -226,14 +234,15 @@ class SweepProgress {
   bool show_, tty_;
   size_t total_;
   Clock::time_point start_;
-  std::atomic<size_t> done_{0};
+  std::atomic<size_t> done_{0}, dealt_{0};
   std::mutex mutex_;
 };
 
 // Runs scenario x controller pairs [first, last) of `count`-controller rows; the rows' numbers
 // back to back, in pair order.
+// On a failure, *failed is the failing pair (the lowest one, whatever the threads' timing).
 std::vector<double> EvaluateShare(const SweepArgs& args, const Study& study, Models& models, const Layout& layout,
-                             size_t first, size_t last, SweepProgress& progress) {
+                                  size_t first, size_t last, SweepProgress& progress, size_t* failed) {
   const size_t n = last - first, width = layout.width(), count = study.controllers.size();
   std::vector<double> rows(n * width);
   const std::string source = args.problem.string();
@@ -275,7 +284,10 @@ std::vector<double> EvaluateShare(const SweepArgs& args, const Study& study, Mod
     }
   };
   tbb::this_task_arena::isolate([&] { tbb::parallel_for(size_t{0}, n, guarded); });
-  if (first_failed.load() < n) std::rethrow_exception(errors[first_failed.load()]);
+  if (first_failed.load() < n) {
+    *failed = first + first_failed.load();
+    std::rethrow_exception(errors[first_failed.load()]);
+  }
   return rows;
 }
 
@@ -480,16 +492,54 @@ Json Sweep(const SweepArgs& args) {
     layout = std::make_unique<Layout>(nominal.plant->num_joints(), nominal.error_times);
   });
 
+  // Pairs are dealt in chunks of one per thread, to whichever rank is free (dist::Dealer): rank 0
+  // also gathers, writes and draws, and ranks share cores unevenly. Each rank sends back its
+  // rows with their pair index, and rank 0 puts them in pair order, so that the bytes do not
+  // depend on the dealing.
   const size_t pairs = study.scenarios.scenarios.size() * study.controllers.size();
-  // Whole scenarios per rank (all controllers of a scenario on one rank).
-  const auto [first_s, last_s] = dist::MyBlock(study.scenarios.scenarios.size());
-  const size_t first = first_s * study.controllers.size(), last = last_s * study.controllers.size();
-  SweepProgress progress(!args.quiet, last - first, Clock::now());
-  std::vector<double> mine;
+  const size_t width = layout->width();
+  SweepProgress progress(!args.quiet, pairs, Clock::now());
+  std::vector<double> mine;  // per pair: its index, then its row
   const Clock::time_point runs_start = Clock::now();
-  dist::Checked([&] { mine = EvaluateShare(args, study, models, *layout, first, last, progress); });
+  {
+    dist::Dealer dealer(pairs, static_cast<size_t>(threads));
+    std::exception_ptr error;
+    size_t failed = 0;
+    try {
+      while (const auto chunk = dealer.Next()) {
+        progress.Dealt(chunk->first);
+        failed = chunk->first;
+        const std::vector<double> rows =
+            EvaluateShare(args, study, models, *layout, chunk->first, chunk->second, progress, &failed);
+        for (size_t pair = chunk->first; pair < chunk->second; ++pair) {
+          mine.push_back(static_cast<double>(pair));  // exact: pair counts are far below 2^53
+          const auto row = rows.begin() + static_cast<std::ptrdiff_t>((pair - chunk->first) * width);
+          mine.insert(mine.end(), row, row + static_cast<std::ptrdiff_t>(width));
+        }
+      }
+    } catch (...) {
+      error = std::current_exception();
+      dealer.Stop();  // the others take no more pairs
+    }
+    // The lowest failing pair's failure, as one process reports it.
+    dist::CheckFirst(error, failed);
+  }
+  progress.Finish();
   const double run_seconds = SweepSeconds(runs_start);  // rank 0's share, and waiting for the others
-  const std::vector<double> rows = dist::GatherToRoot(mine);
+  const std::vector<double> dealt = dist::GatherToRoot(mine);
+  std::vector<double> rows;
+  if (dist::IsRoot()) {
+    KOOPCTL_DEMAND(dealt.size() == pairs * (width + 1));
+    rows.resize(pairs * width);
+    std::vector<bool> seen(pairs, false);
+    for (size_t at = 0; at < dealt.size(); at += width + 1) {
+      const auto pair = static_cast<size_t>(dealt[at]);
+      KOOPCTL_DEMAND(pair < pairs && !seen[pair]);
+      seen[pair] = true;
+      std::copy(dealt.begin() + static_cast<std::ptrdiff_t>(at + 1), dealt.begin() + static_cast<std::ptrdiff_t>(at + 1 + width),
+                rows.begin() + static_cast<std::ptrdiff_t>(pair * width));
+    }
+  }
 
   Json summary;
   dist::Checked([&] {

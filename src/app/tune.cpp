@@ -7,10 +7,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "koopctl/app/collect.hpp"
 #include "koopctl/app/commands.hpp"
 #include "koopctl/app/identify.hpp"
+#include "koopctl/core/dist.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/io/output.hpp"
 #include "koopctl/io/problem.hpp"
@@ -152,24 +154,38 @@ Json Outline(const TuneArgs& args, const tune::TuningProblem& t, const tune::Tun
 
 }  // namespace
 
+// Under MPI (several ranks) every rank loads the problem (and runs a model recipe) and takes
+// part in every evaluation, which splits the scenarios over the ranks (TuningProblem::
+// EvaluatePoint); NLopt runs the same searches on every rank, one after another, since each
+// evaluation is a collective. Rank 0 alone builds the outputs; the other ranks return an empty
+// output. A failure on any rank before then is every rank's (dist::Failure).
 TuneOutput RunTuning(const TuneArgs& args) {
-  internal::GuardTune(args);  // without an output folder (the Python module), nothing to guard
+  const bool distributed = dist::Size() > 1;
   const Clock::time_point start = Clock::now();
   const int threads = args.threads.value_or(tbb::info::default_concurrency());
-  KOOPCTL_THROW_UNLESS(threads >= 1, "--threads: expected >= 1, got " << threads);
-  const tbb::global_control pool(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
-
-  const tune::TuningProblem t = tune::TuningProblem::Load(
-      {args.problem, args.controller, args.budget, args.seed, args.overrides}, RunModelRecipe);
+  std::optional<tbb::global_control> pool;
+  std::optional<tune::TuningProblem> loaded;
+  dist::Checked([&] {
+    internal::GuardTune(args);  // without an output folder (the Python module), nothing to guard
+    KOOPCTL_THROW_UNLESS(threads >= 1, "--threads: expected >= 1, got " << threads);
+    pool.emplace(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
+    loaded.emplace(tune::TuningProblem::Load({args.problem, args.controller, args.budget, args.seed, args.overrides},
+                                             RunModelRecipe));
+  });
+  const tune::TuningProblem& t = *loaded;
   const double setup_seconds = Seconds(start);
-  const bool show = !args.quiet && isatty(fileno(stderr));
+  const bool show = !args.quiet && isatty(fileno(stderr)) && dist::IsRoot();
   const Clock::time_point tuning_start = Clock::now();
-  const tune::TuneSummary summary = tune::Minimize(
-      t.options(), t.initial(), [&](const std::vector<double>& v) { return t.Evaluate(v).AsPoint(); },
-      ProgressLine(show, tuning_start));
-  if (show) std::fprintf(stderr, "\n");
+  tune::TuneSummary summary;
+  dist::Checked([&] {
+    summary = tune::Minimize(
+        t.options(), t.initial(), [&](const std::vector<double>& v) { return t.EvaluatePoint(v); },
+        ProgressLine(show, tuning_start), distributed);
+    if (show) std::fprintf(stderr, "\n");
+    if (!summary.usable) throw RunError(t.options().location + ": " + summary.BriefReport());
+  });
   const double tuning_seconds = Seconds(tuning_start);
-  if (!summary.usable) throw RunError(t.options().location + ": " + summary.BriefReport());
+  if (!dist::IsRoot()) return {};
   // Re-evaluated for their cost terms; the simulation is deterministic, so they must agree.
   const tune::TuningProblem::Evaluation initial = t.Evaluate(summary.initial_values);
   const tune::TuningProblem::Evaluation best = t.Evaluate(summary.best_values);
@@ -225,7 +241,7 @@ TuneOutput RunTuning(const TuneArgs& args) {
 
 Json Tune(const TuneArgs& args) {
   TuneOutput output = RunTuning(args);
-  output.files.Commit();
+  if (dist::IsRoot()) output.files.Commit();
   return std::move(output.result);
 }
 

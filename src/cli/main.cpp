@@ -153,8 +153,8 @@ int Main(int argc, char** argv) {
     std::cerr << "koopctl: " << koopctl::BoundMessage(std::string(e.what()) + " (see koopctl --help)") << "\n";
     return 2;
   }
-  // Under mpirun only sweep is distributed; every other verb runs on rank 0 alone.
-  if (!*swp && !koopctl::dist::IsRoot()) return 0;
+  // Under mpirun sweep, tune and select are distributed; every other verb runs on rank 0 alone.
+  if (!*swp && !*tun && !*sel && !koopctl::dist::IsRoot()) return 0;
   try {
     if (*swp) {
       failed_alone = true;  // until the sweep returns: a failure outside its checked regions
@@ -182,8 +182,10 @@ int Main(int argc, char** argv) {
       validate.horizons = koopctl::koopman::ParseHorizons(horizons);
       koopctl::app::Validate(validate);
     } else if (*sel) {
-      if (!select_quiet) select.log = &std::cerr;
+      if (!select_quiet && koopctl::dist::IsRoot()) select.log = &std::cerr;
+      failed_alone = true;  // until the selection returns, as for sweep
       koopctl::app::Select(select);
+      failed_alone = false;
     } else if (*rep) {
       koopctl::app::Reproduce(reproduce);
     } else if (*sch) {
@@ -193,9 +195,14 @@ int Main(int argc, char** argv) {
       koopctl::app::Plot(plot);
     } else if (*tun) {
       if (*tune_budget_opt) tune.budget = tune_budget;
-      if (*tune_seed_opt) tune.seed = koopctl::ParseSeed(tune_seed, "--seed");
+      koopctl::dist::Checked([&] {
+        if (*tune_seed_opt) tune.seed = koopctl::ParseSeed(tune_seed, "--seed");
+      });
       if (*tune_threads_opt) tune.threads = tune_threads;
+      failed_alone = true;  // until the tuning returns, as for sweep
       const auto result = koopctl::app::Tune(tune);
+      failed_alone = false;
+      if (!koopctl::dist::IsRoot()) return 0;
       PrintWarnings(result);
       std::cout << "koopctl tune: " << result["status"].get<std::string>() << " after " << result["evaluations"]
                 << " evaluations, cost " << result["initial"]["cost"] << " -> " << result["best"]["cost"]

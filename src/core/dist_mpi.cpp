@@ -5,6 +5,7 @@
 #define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
 
+#include <algorithm>
 #include <climits>
 #include <cstdlib>
 
@@ -56,14 +57,10 @@ bool Built() { return true; }
 int Rank() { return rank; }
 int Size() { return size; }
 
-void Check(const std::exception_ptr& local) {
-  if (size == 1) {
-    if (local) std::rethrow_exception(local);
-    return;
-  }
-  int mine = local ? rank : size, first = size;
-  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-  if (first == size) return;
+namespace {
+
+// Every rank throws rank `first`'s failure (`local` on that rank): its message and status.
+[[noreturn]] void ThrowFrom(int first, const std::exception_ptr& local) {
   std::string message;
   int header[2] = {0, 0};  // status, message length
   if (rank == first) {
@@ -75,6 +72,33 @@ void Check(const std::exception_ptr& local) {
   message.resize(static_cast<std::size_t>(header[1]));
   MPI_Bcast(message.data(), header[1], MPI_CHAR, first, MPI_COMM_WORLD);
   throw Failure(message, header[0], first);
+}
+
+}  // namespace
+
+void Check(const std::exception_ptr& local) {
+  if (size == 1) {
+    if (local) std::rethrow_exception(local);
+    return;
+  }
+  int mine = local ? rank : size, first = size;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (first == size) return;
+  ThrowFrom(first, local);
+}
+
+void CheckFirst(const std::exception_ptr& local, std::size_t item) {
+  if (size == 1) {
+    if (local) std::rethrow_exception(local);
+    return;
+  }
+  // MPI_MINLOC: the lowest item, and the lowest rank among ranks with that item.
+  struct {
+    int item, rank;
+  } mine{local ? Count(std::min<std::size_t>(item, INT_MAX - 1)) : INT_MAX, rank}, first{INT_MAX, 0};
+  MPI_Allreduce(&mine, &first, 1, MPI_2INT, MPI_MINLOC, MPI_COMM_WORLD);
+  if (first.item == INT_MAX) return;
+  ThrowFrom(first.rank, local);
 }
 
 std::vector<double> GatherToRoot(const std::vector<double>& local) {
@@ -94,6 +118,22 @@ std::vector<double> GatherToRoot(const std::vector<double>& local) {
   return all;
 }
 
+std::vector<double> GatherToAll(const std::vector<double>& local) {
+  if (size == 1) return local;
+  const int mine = Count(local.size());
+  std::vector<int> counts(static_cast<std::size_t>(size)), offsets(counts.size());
+  MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    offsets[r] = Count(total);
+    total += static_cast<std::size_t>(counts[r]);
+  }
+  std::vector<double> all(total);
+  Count(total);
+  MPI_Allgatherv(local.data(), mine, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  return all;
+}
+
 std::vector<double> SumInRankOrder(const std::vector<double>& values) {
   if (size == 1) return values;
   const std::vector<double> all = GatherToRoot(values);
@@ -108,6 +148,60 @@ std::vector<double> SumInRankOrder(const std::vector<double>& values) {
   }
   MPI_Bcast(sum.data(), Count(sum.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
   return sum;
+}
+
+// The count lives on rank 0 in an MPI_Win_allocate window (shared memory on one node, so the
+// fetch-and-add needs no help from rank 0; across nodes rank 0's own calls make progress). An
+// epoch of lock_all covers the whole dealing.
+struct Dealer::Window {
+  MPI_Win win = MPI_WIN_NULL;
+  long* count = nullptr;
+};
+
+Dealer::Dealer(std::size_t n, std::size_t chunk) : n_(n), chunk_(std::max<std::size_t>(1, chunk)) {
+  if (size == 1) return;
+  KOOPCTL_DEMAND(n <= static_cast<std::size_t>(INT_MAX) && chunk_ <= static_cast<std::size_t>(INT_MAX));
+  window_ = std::make_unique<Window>();
+  MPI_Win_allocate(rank == 0 ? static_cast<MPI_Aint>(sizeof(long)) : 0, sizeof(long), MPI_INFO_NULL, MPI_COMM_WORLD,
+                   &window_->count, &window_->win);
+  if (rank == 0) {
+    MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, window_->win);
+    *window_->count = 0;
+    MPI_Win_unlock(0, window_->win);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);  // the count is 0 before any rank takes from it
+  MPI_Win_lock_all(0, window_->win);
+}
+
+Dealer::~Dealer() {
+  if (!window_) return;
+  MPI_Win_unlock_all(window_->win);
+  MPI_Win_free(&window_->win);
+}
+
+std::optional<std::pair<std::size_t, std::size_t>> Dealer::Next() {
+  std::size_t first = next_;
+  if (window_) {
+    const long add = static_cast<long>(chunk_);
+    long got = 0;
+    MPI_Fetch_and_op(&add, &got, MPI_LONG, 0, 0, MPI_SUM, window_->win);
+    MPI_Win_flush(0, window_->win);
+    first = static_cast<std::size_t>(got);
+  }
+  if (first >= n_) return std::nullopt;
+  const std::size_t last = std::min(n_, first + chunk_);
+  if (!window_) next_ = last;
+  return std::make_pair(first, last);
+}
+
+void Dealer::Stop() {
+  next_ = n_;
+  if (!window_) return;
+  // Past the end for every later Next (n_ and chunk_ are at most INT_MAX: no overflow).
+  const long add = static_cast<long>(n_) + 1;
+  long got = 0;
+  MPI_Fetch_and_op(&add, &got, MPI_LONG, 0, 0, MPI_SUM, window_->win);
+  MPI_Win_flush(0, window_->win);
 }
 
 void Abort(int status) {

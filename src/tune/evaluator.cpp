@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "koopctl/control/factory.hpp"
+#include "koopctl/core/dist.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/koopman/model.hpp"
 #include "koopctl/sim/simulation.hpp"
@@ -241,48 +242,92 @@ Json TuningProblem::WithValues(const std::vector<double>& values) const {
   return json;
 }
 
-TuningProblem::Evaluation TuningProblem::Evaluate(const std::vector<double>& values) const {
-  const size_t n = built_.size();
-  Evaluation e;
-  e.scenarios.resize(n);
-  e.metrics.resize(n);
-  e.values.resize(n);
-  const auto run = [&](size_t s) {
-    const io::Problem& p = built_[s];
-    std::unique_ptr<control::Controller> controller = p.controllers.front().controller->Clone();
-    SetGains(*controller, values);
-    report::MetricsAccumulator metrics(p.error_times, error_after_);
-    const sim::SimResult r = sim::Simulate(*p.plant, *controller, *p.reference, *p.disturbance, p.initial_state,
-                                           p.simulation, {metrics.AsObserver()});
-    e.metrics[s] = metrics.Result();
-    const bool diverged = r.status != sim::SimStatus::kOk;
-    const Json summary{{"status", sim::ToString(r.status)}, {"t_end", r.t_end}, {"metrics", e.metrics[s].ToJson()}};
-    e.scenarios[s] = EvaluateRunCost(cost_, summary, p.simulation.t_final);
-    for (const Constraint& c : options_.constraints) {
-      double v = c.Value(e.metrics[s], diverged);
-      // A diverged run was not held for the rest of the horizon: count that time as saturated.
-      if (diverged && c.metric == "saturation_time") v += std::max(0.0, p.simulation.t_final - r.t_end);
-      e.values[s].push_back(v);
-    }
-  };
-  if (n == 1) {
-    run(0);
-  } else {
-    tbb::this_task_arena::isolate([&] { tbb::parallel_for(size_t{0}, n, run); });
+// Scenario s at `values`, into its own slots of e.
+void TuningProblem::RunScenario(size_t s, const std::vector<double>& values, Evaluation& e) const {
+  const io::Problem& p = built_[s];
+  std::unique_ptr<control::Controller> controller = p.controllers.front().controller->Clone();
+  SetGains(*controller, values);
+  report::MetricsAccumulator metrics(p.error_times, error_after_);
+  const sim::SimResult r = sim::Simulate(*p.plant, *controller, *p.reference, *p.disturbance, p.initial_state,
+                                         p.simulation, {metrics.AsObserver()});
+  e.metrics[s] = metrics.Result();
+  const bool diverged = r.status != sim::SimStatus::kOk;
+  const Json summary{{"status", sim::ToString(r.status)}, {"t_end", r.t_end}, {"metrics", e.metrics[s].ToJson()}};
+  e.scenarios[s] = EvaluateRunCost(cost_, summary, p.simulation.t_final);
+  e.values[s].clear();
+  for (const Constraint& c : options_.constraints) {
+    double v = c.Value(e.metrics[s], diverged);
+    // A diverged run was not held for the rest of the horizon: count that time as saturated.
+    if (diverged && c.metric == "saturation_time") v += std::max(0.0, p.simulation.t_final - r.t_end);
+    e.values[s].push_back(v);
   }
-  // Serial reductions in scenario order: the same bits for every thread count.
+}
+
+// Serial reductions in scenario order: the same bits for every thread and rank count.
+void TuningProblem::Reduce(Evaluation& e) const {
+  const size_t n = built_.size();
   std::vector<double> costs(n), weights(n);
   for (size_t s = 0; s < n; ++s) {
     costs[s] = e.scenarios[s].cost;
     weights[s] = scenarios()[s].weight;
   }
   e.cost = options_.aggregate.Combine(costs, weights);
+  e.g.clear();
   for (size_t i = 0; i < options_.constraints.size(); ++i) {
     double worst = e.values[0][i];
     for (size_t s = 1; s < n; ++s) worst = std::max(worst, e.values[s][i]);
     e.g.push_back(worst - options_.constraints[i].max);
   }
+}
+
+TuningProblem::Evaluation TuningProblem::Evaluate(const std::vector<double>& values) const {
+  const size_t n = built_.size();
+  Evaluation e;
+  e.scenarios.resize(n);
+  e.metrics.resize(n);
+  e.values.resize(n);
+  const auto run = [&](size_t s) { RunScenario(s, values, e); };
+  if (n == 1) {
+    run(0);
+  } else {
+    tbb::this_task_arena::isolate([&] { tbb::parallel_for(size_t{0}, n, run); });
+  }
+  Reduce(e);
   return e;
+}
+
+Point TuningProblem::EvaluatePoint(const std::vector<double>& values) const {
+  const size_t ranks = static_cast<size_t>(dist::Size()), rank = static_cast<size_t>(dist::Rank());
+  if (ranks == 1) return Evaluate(values).AsPoint();
+  const size_t n = built_.size(), m = options_.constraints.size();
+  Evaluation e;
+  e.scenarios.resize(n);
+  e.metrics.resize(n);
+  e.values.resize(n);
+  // This rank's scenarios rank, rank + ranks, ...; each sends J_s and its m constraint values.
+  std::vector<size_t> mine;
+  for (size_t s = rank; s < n; s += ranks) mine.push_back(s);
+  std::vector<double> local;
+  dist::Checked([&] {
+    tbb::this_task_arena::isolate(
+        [&] { tbb::parallel_for(size_t{0}, mine.size(), [&](size_t k) { RunScenario(mine[k], values, e); }); });
+    for (const size_t s : mine) {
+      local.push_back(e.scenarios[s].cost);
+      local.insert(local.end(), e.values[s].begin(), e.values[s].end());
+    }
+  });
+  const std::vector<double> all = dist::GatherToAll(local);  // rank 0's scenarios, then rank 1's, ...
+  KOOPCTL_DEMAND(all.size() == n * (1 + m));
+  size_t at = 0;
+  for (size_t r = 0; r < ranks; ++r) {
+    for (size_t s = r; s < n; s += ranks) {
+      e.scenarios[s].cost = all[at++];
+      e.values[s].assign(all.begin() + static_cast<std::ptrdiff_t>(at), all.begin() + static_cast<std::ptrdiff_t>(at + m));
+      at += m;
+    }
+  }
+  Reduce(e);
+  return e.AsPoint();
 }
 
 }  // namespace koopctl::tune

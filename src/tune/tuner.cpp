@@ -200,7 +200,7 @@ Json TuneSummary::ToJson() const {
 }
 
 TuneSummary Minimize(const TuningOptions& options, const std::vector<double>& initial, const Objective& objective,
-                     const Progress& progress) {
+                     const Progress& progress, bool collective) {
   options.Validate();
   const size_t n = options.parameters.size();
   KOOPCTL_DEMAND(initial.size() == n);
@@ -248,8 +248,8 @@ TuneSummary Minimize(const TuningOptions& options, const std::vector<double>& in
       results[static_cast<size_t>(k)] =
           Search(options, algorithm, share, z0[static_cast<size_t>(k)], box, SubSeed(options.seed, 2 * id), objective, state);
     };
-    if (starts == 1) {
-      run(0);
+    if (starts == 1 || collective) {
+      for (long k = 0; k < starts && !results[static_cast<size_t>(k > 0 ? k - 1 : 0)].error; ++k) run(k);
     } else {
       tbb::parallel_for(0L, starts, [&](long k) { run(k); });
     }

@@ -28,4 +28,15 @@ if(KOOPCTL_MPI)
                      $<TARGET_FILE:koopctl_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep_${mode})
     set_tests_properties(app.mpi.sweep_${mode} PROPERTIES TIMEOUT 300)
   endforeach()
+  # `tune` likewise (each evaluation's scenarios split over the ranks), and `select` (candidates x
+  # folds dealt to the ranks).
+  foreach(verb IN ITEMS tune select)
+    foreach(mode IN ITEMS same fail)
+      add_test(NAME app.mpi.${verb}_${mode}
+               COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_${verb}_test.sh ${mode} ${MPIEXEC_EXECUTABLE}
+                       ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:koopctl_cli> ${PROJECT_SOURCE_DIR}
+                       ${CMAKE_CURRENT_BINARY_DIR}/mpi_${verb}_${mode})
+      set_tests_properties(app.mpi.${verb}_${mode} PROPERTIES TIMEOUT 300)
+    endforeach()
+  endforeach()
 endif()

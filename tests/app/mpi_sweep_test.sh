@@ -2,8 +2,9 @@
 # `koopctl sweep` under MPI (ctest, when built with KOOPCTL_MPI).
 #   mpi_sweep_test.sh same|fail MPIEXEC NUMPROC_FLAG KOOPCTL SOURCE_DIR SCRATCH
 # same: mpiexec -np 2 and -np 3 write the same bytes as one process (--threads 1) and as
-#       --threads 2 (7 scenarios: uneven blocks of 4+3 and 3+2+2 scenarios).
-# fail: a bad problem, and a scenario that fails on the last rank only, exit 2 under mpiexec with
+#       --threads 2 (7 scenarios x 3 controllers, dealt one pair at a time to whichever rank is
+#       free, so that which rank runs which pair changes from run to run).
+# fail: a bad problem, and a scenario that fails on one rank only, exit 2 under mpiexec with
 #       koopctl's one line (once), write nothing, and do not hang (timeout).
 set -u
 mode=$1 mpiexec=$2 np=$3 koopctl=$4 src=$5 scratch=$6
@@ -47,8 +48,8 @@ expect_failure() {
 }
 # Every rank reads the bad key.
 expect_failure bad_problem "simulation.t_finale" 2 sweep "$problem" --quiet --set simulation.t_finale=1
-# Only the last of 3 ranks holds the scenario that cannot be built (5 listed scenarios: blocks
-# 2+2+1); the others have finished theirs or are running.
+# One of 3 ranks is dealt the scenario that cannot be built (the last of 5 listed scenarios); the
+# others stop taking pairs once it has failed, or have finished.
 list='scenarios={"list": [{"name": "a"}, {"name": "b"}, {"name": "c"}, {"name": "d"}, {"name": "heavy", "set": ["plant.m2=-1"]}]}'
 expect_failure last_rank "scenarios[4] (heavy)" 3 sweep "$problem" --quiet --set "$list"
 

@@ -18,6 +18,8 @@
 
 #include <cstddef>
 #include <exception>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -70,6 +72,12 @@ std::string MessageOf(const std::exception_ptr& error);
 /// throws Failure with the lowest failing rank's message and status.
 void Check(const std::exception_ptr& local);
 
+/// Check for work dealt by item (Dealer): `item` is the index of the item `local` failed on.
+/// Every rank throws the failure of the lowest item (ties: the lowest rank). Items are dealt in
+/// increasing order, so every item below the lowest failing one was dealt and run: the failure
+/// reported is the one a single process, which stops at its first failing item, reports.
+void CheckFirst(const std::exception_ptr& local, std::size_t item);
+
 /// Runs `work` on this rank and then Check: every rank returns, or every rank throws.
 template <class Work>
 void Checked(Work&& work) {
@@ -85,10 +93,42 @@ void Checked(Work&& work) {
 /// Collective: each rank's values concatenated in rank order, on rank 0; other ranks get {}.
 std::vector<double> GatherToRoot(const std::vector<double>& local);
 
+/// Collective: each rank's values concatenated in rank order, on every rank (data moved only,
+/// no arithmetic).
+std::vector<double> GatherToAll(const std::vector<double>& local);
+
 /// Collective: element-wise sum of `values` (same length on every rank) in rank order, on every
 /// rank. The reduction is done by rank 0 in rank order (not MPI_Allreduce, whose order is the
 /// library's), so the bits do not depend on the MPI implementation.
 std::vector<double> SumInRankOrder(const std::vector<double>& values);
+
+/// Deals the items 0..n-1 to the ranks in chunks of `chunk` consecutive items, first come first
+/// served: a rank that finishes its chunk early takes the next one, so that ranks that are
+/// slower (rank 0's extra work, a busier core, cheaper or dearer items) share the work by speed.
+/// Which rank evaluates an item depends on timing; a command that keeps each item's result by
+/// its index writes the same bytes whatever the dealing. Over MPI the count is one integer in an
+/// MPI window on rank 0, taken by an atomic fetch-and-add (MPI_Fetch_and_op, passive target).
+///
+/// The constructor and the destructor are collective (every rank, at the same point; the
+/// destructor after the Check that follows the dealing, which every rank passes or throws from).
+/// Next and Stop are not, and only the main thread calls them.
+class Dealer {
+ public:
+  Dealer(std::size_t n, std::size_t chunk);
+  ~Dealer();
+  Dealer(const Dealer&) = delete;
+  Dealer& operator=(const Dealer&) = delete;
+  /// The next chunk [first, last), or nothing when every item has been dealt (or Stop called).
+  std::optional<std::pair<std::size_t, std::size_t>> Next();
+  /// Deals nothing more, to any rank: a rank that failed calls it so that the others stop
+  /// evaluating items whose results would be thrown away, and meet it at the Check sooner.
+  void Stop();
+
+ private:
+  struct Window;
+  std::size_t n_, chunk_, next_ = 0;  // next_: the count itself when one rank runs
+  std::unique_ptr<Window> window_;
+};
 
 /// Ends the whole run with `status`: MPI_Abort when several ranks run, else std::exit.
 [[noreturn]] void Abort(int status);

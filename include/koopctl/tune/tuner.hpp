@@ -189,8 +189,11 @@ using Progress = std::function<void(long done, long budget, double best_cost, bo
 /// Minimises `objective` from `initial` (inside the bounds). The objective must be safe to call
 /// from several threads at once when starts > 1. An exception thrown by the objective stops
 /// NLopt and is rethrown unchanged. Throws RunError if NLopt fails before any evaluation.
+/// `collective`: the objective is a collective of several MPI ranks (core/dist.hpp: every rank
+/// must call it with the same values in the same order), so the searches of a stage run one
+/// after another on the calling thread; the result is the same as with parallel searches.
 TuneSummary Minimize(const TuningOptions& options, const std::vector<double>& initial,
-                     const Objective& objective, const Progress& progress = nullptr);
+                     const Objective& objective, const Progress& progress = nullptr, bool collective = false);
 /// Unconstrained form: J only.
 TuneSummary Minimize(const TuningOptions& options, const std::vector<double>& initial,
                      const ScalarObjective& objective);
