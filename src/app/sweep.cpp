@@ -556,8 +556,10 @@ Json Sweep(const SweepArgs& args) {
     out.AddJson(args.out / "summary.json", summary);  // last: the set's mark (io::OutputSet)
     out.Commit();
     if (!args.quiet) {
-      std::fprintf(stderr, "sweep: %zu runs on %d rank(s) x %d thread(s): %.1f s of runs, %.1f s in all\n", pairs,
-                   dist::Size(), threads, run_seconds, SweepSeconds(start));
+      const std::string share =
+          dist::Size() > 1 ? " (" + std::to_string(mine.size() / (width + 1)) + " on rank 0)" : std::string();
+      std::fprintf(stderr, "sweep: %zu runs%s on %d rank(s) x %d thread(s): %.1f s of runs, %.1f s in all\n", pairs,
+                   share.c_str(), dist::Size(), threads, run_seconds, SweepSeconds(start));
     }
   });
   return summary;

@@ -157,8 +157,9 @@ Json Outline(const TuneArgs& args, const tune::TuningProblem& t, const tune::Tun
 // Under MPI (several ranks) every rank loads the problem (and runs a model recipe) and takes
 // part in every evaluation, which splits the scenarios over the ranks (TuningProblem::
 // EvaluatePoint); NLopt runs the same searches on every rank, one after another, since each
-// evaluation is a collective. Rank 0 alone builds the outputs; the other ranks return an empty
-// output. A failure on any rank before then is every rank's (dist::Failure).
+// evaluation is a collective. The report's two re-evaluations are split too (EvaluateOnRoot);
+// rank 0 alone then runs the tuned trajectory and builds the outputs, the other ranks return an
+// empty output. A failure on any rank before then is every rank's (dist::Failure).
 TuneOutput RunTuning(const TuneArgs& args) {
   const bool distributed = dist::Size() > 1;
   const Clock::time_point start = Clock::now();
@@ -185,10 +186,11 @@ TuneOutput RunTuning(const TuneArgs& args) {
     if (!summary.usable) throw RunError(t.options().location + ": " + summary.BriefReport());
   });
   const double tuning_seconds = Seconds(tuning_start);
+  // Re-evaluated for their cost terms (split over the ranks too, whole on rank 0); the simulation
+  // is deterministic, so they must agree.
+  const tune::TuningProblem::Evaluation initial = t.EvaluateOnRoot(summary.initial_values);
+  const tune::TuningProblem::Evaluation best = t.EvaluateOnRoot(summary.best_values);
   if (!dist::IsRoot()) return {};
-  // Re-evaluated for their cost terms; the simulation is deterministic, so they must agree.
-  const tune::TuningProblem::Evaluation initial = t.Evaluate(summary.initial_values);
-  const tune::TuningProblem::Evaluation best = t.Evaluate(summary.best_values);
   KOOPCTL_DEMAND(initial.cost == summary.initial_cost && best.cost == summary.best_cost);
 
   const std::string trajectory = t.controller() + ".csv";

@@ -4,6 +4,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <map>
 #include <memory>
 
 #include "koopctl/control/factory.hpp"
@@ -46,6 +47,70 @@ std::vector<std::string> Keys(const Json& object) {
   std::vector<std::string> names;
   for (const auto& item : object.items()) names.push_back(item.key());
   return names;
+}
+
+// One scenario's results as doubles, self-delimiting (each vector, string and map led by its
+// size), so that another rank's scenario comes back bit for bit: the cost terms, the metrics and
+// the constraint values.
+void PutVec(std::vector<double>& out, const JointVec& v) {
+  out.push_back(static_cast<double>(v.size()));
+  out.insert(out.end(), v.data(), v.data() + v.size());
+}
+JointVec TakeVec(const double*& at) {
+  JointVec v(static_cast<Eigen::Index>(*at++));
+  for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = *at++;
+  return v;
+}
+void PutMap(std::vector<double>& out, const std::map<double, JointVec>& m) {
+  out.push_back(static_cast<double>(m.size()));
+  for (const auto& [t, v] : m) {
+    out.push_back(t);
+    PutVec(out, v);
+  }
+}
+std::map<double, JointVec> TakeMap(const double*& at) {
+  std::map<double, JointVec> m;
+  for (auto n = static_cast<size_t>(*at++); n > 0; --n) {
+    const double t = *at++;
+    m[t] = TakeVec(at);
+  }
+  return m;
+}
+constexpr JointVec report::Metrics::*kMetricVecs[] = {
+    &report::Metrics::iae, &report::Metrics::ise, &report::Metrics::itae, &report::Metrics::rmse,
+    &report::Metrics::max_abs_error, &report::Metrics::effort, &report::Metrics::max_abs_torque,
+    &report::Metrics::torque_variation, &report::Metrics::saturation_time, &report::Metrics::max_abs_commanded_torque,
+    &report::Metrics::oscillation};
+void PutScenario(std::vector<double>& out, const CostTerms& c, const report::Metrics& m, const std::vector<double>& values) {
+  out.push_back(static_cast<double>(c.status.size()));
+  for (const char ch : c.status) out.push_back(static_cast<double>(static_cast<unsigned char>(ch)));
+  for (const double v : {c.t_end, c.t_final, c.tracking_cost, c.effort_cost, c.variation_cost, c.divergence_cost, c.cost}) {
+    out.push_back(v);
+  }
+  for (const JointVec* v : {&c.tracking, &c.effort, &c.variation}) PutVec(out, *v);
+  for (const auto field : kMetricVecs) PutVec(out, m.*field);
+  out.push_back(m.max_abs_surface ? 1 : 0);
+  if (m.max_abs_surface) PutVec(out, *m.max_abs_surface);
+  PutMap(out, m.error_at);
+  PutMap(out, m.max_abs_error_after);
+  out.push_back(m.duration);
+  out.push_back(static_cast<double>(values.size()));
+  out.insert(out.end(), values.begin(), values.end());
+}
+void TakeScenario(const double*& at, CostTerms& c, report::Metrics& m, std::vector<double>& values) {
+  c.status.assign(static_cast<size_t>(*at++), ' ');
+  for (char& ch : c.status) ch = static_cast<char>(static_cast<unsigned char>(*at++));
+  for (double* v : {&c.t_end, &c.t_final, &c.tracking_cost, &c.effort_cost, &c.variation_cost, &c.divergence_cost, &c.cost}) {
+    *v = *at++;
+  }
+  for (JointVec* v : {&c.tracking, &c.effort, &c.variation}) *v = TakeVec(at);
+  for (const auto field : kMetricVecs) m.*field = TakeVec(at);
+  if (*at++ != 0) m.max_abs_surface = TakeVec(at);
+  m.error_at = TakeMap(at);
+  m.max_abs_error_after = TakeMap(at);
+  m.duration = *at++;
+  values.assign(at + 1, at + 1 + static_cast<std::ptrdiff_t>(*at));
+  at += 1 + static_cast<std::ptrdiff_t>(values.size());
 }
 
 // The tuning block for `controller`: tuning.<controller>, or tuning itself when it holds
@@ -296,38 +361,43 @@ TuningProblem::Evaluation TuningProblem::Evaluate(const std::vector<double>& val
   return e;
 }
 
-Point TuningProblem::EvaluatePoint(const std::vector<double>& values) const {
+// Scenario s on rank s % ranks; every scenario's whole result gathered (to every rank, or to rank
+// 0 alone), then the reduction of Evaluate.
+TuningProblem::Evaluation TuningProblem::EvaluateSpread(const std::vector<double>& values, bool to_all) const {
   const size_t ranks = static_cast<size_t>(dist::Size()), rank = static_cast<size_t>(dist::Rank());
-  if (ranks == 1) return Evaluate(values).AsPoint();
-  const size_t n = built_.size(), m = options_.constraints.size();
+  const size_t n = built_.size();
   Evaluation e;
   e.scenarios.resize(n);
   e.metrics.resize(n);
   e.values.resize(n);
-  // This rank's scenarios rank, rank + ranks, ...; each sends J_s and its m constraint values.
   std::vector<size_t> mine;
   for (size_t s = rank; s < n; s += ranks) mine.push_back(s);
   std::vector<double> local;
   dist::Checked([&] {
     tbb::this_task_arena::isolate(
         [&] { tbb::parallel_for(size_t{0}, mine.size(), [&](size_t k) { RunScenario(mine[k], values, e); }); });
-    for (const size_t s : mine) {
-      local.push_back(e.scenarios[s].cost);
-      local.insert(local.end(), e.values[s].begin(), e.values[s].end());
-    }
+    for (const size_t s : mine) PutScenario(local, e.scenarios[s], e.metrics[s], e.values[s]);
   });
-  const std::vector<double> all = dist::GatherToAll(local);  // rank 0's scenarios, then rank 1's, ...
-  KOOPCTL_DEMAND(all.size() == n * (1 + m));
-  size_t at = 0;
+  // Rank 0's scenarios, then rank 1's, ...
+  const std::vector<double> all = to_all ? dist::GatherToAll(local) : dist::GatherToRoot(local);
+  if (!to_all && !dist::IsRoot()) return e;
+  const double* at = all.data();
   for (size_t r = 0; r < ranks; ++r) {
-    for (size_t s = r; s < n; s += ranks) {
-      e.scenarios[s].cost = all[at++];
-      e.values[s].assign(all.begin() + static_cast<std::ptrdiff_t>(at), all.begin() + static_cast<std::ptrdiff_t>(at + m));
-      at += m;
-    }
+    for (size_t s = r; s < n; s += ranks) TakeScenario(at, e.scenarios[s], e.metrics[s], e.values[s]);
   }
+  KOOPCTL_DEMAND(at == all.data() + all.size());
   Reduce(e);
-  return e.AsPoint();
+  return e;
+}
+
+Point TuningProblem::EvaluatePoint(const std::vector<double>& values) const {
+  if (dist::Size() == 1) return Evaluate(values).AsPoint();
+  return EvaluateSpread(values, true).AsPoint();
+}
+
+TuningProblem::Evaluation TuningProblem::EvaluateOnRoot(const std::vector<double>& values) const {
+  if (dist::Size() == 1) return Evaluate(values);
+  return EvaluateSpread(values, false);
 }
 
 }  // namespace koopctl::tune

@@ -69,11 +69,14 @@ class TuningProblem {
   /// Simulates every scenario at `values` (natural units, one per parameter). Thread-safe.
   Evaluation Evaluate(const std::vector<double>& values) const;
   /// Evaluate(values).AsPoint(), split over the MPI ranks when several run (core/dist.hpp):
-  /// scenario s is simulated on rank s % ranks, each scenario's J_s and constraint values are
-  /// gathered to every rank, and the same serial reduction as Evaluate's gives the same bits.
-  /// Collective then (every rank, same values, same order, main thread only); a failure on any
-  /// rank throws dist::Failure on every rank. With one rank, Evaluate(values).AsPoint().
+  /// scenario s is simulated on rank s % ranks, each scenario's results are gathered to every
+  /// rank, and the same serial reduction as Evaluate's gives the same bits. Collective then
+  /// (every rank, same values, same order, main thread only); a failure on any rank throws
+  /// dist::Failure on every rank. With one rank, Evaluate(values).AsPoint().
   Point EvaluatePoint(const std::vector<double>& values) const;
+  /// Evaluate(values), split likewise, gathered to rank 0 alone: the whole Evaluation on rank 0,
+  /// bit for bit (the other ranks get theirs partly filled). Collective as EvaluatePoint.
+  Evaluation EvaluateOnRoot(const std::vector<double>& values) const;
   /// The problem (overrides and tuning.set applied, no scenario) with `values` set; the tuned
   /// controller's block is written through its schema declaration (all keys, defaults explicit).
   Json WithValues(const std::vector<double>& values) const;
@@ -96,6 +99,7 @@ class TuningProblem {
   void SetGains(control::Controller& controller, const std::vector<double>& values) const;
   void RunScenario(size_t s, const std::vector<double>& values, Evaluation& e) const;
   void Reduce(Evaluation& e) const;
+  Evaluation EvaluateSpread(const std::vector<double>& values, bool to_all) const;
   std::filesystem::path path_;
   std::string controller_;
   Json base_;  ///< file + overrides + tuning.set
