@@ -208,7 +208,8 @@ Json Select(const SelectArgs& args) {
   tbb::task_arena arena(threads);
   std::vector<double> mine;  // per job run here: its index, its mean nrmse, its per-state nrmse
   {
-    dist::Dealer dealer(jobs, static_cast<size_t>(threads));
+    // One process takes every job at once (one parallel_for, no wait between chunks).
+    dist::Dealer dealer(jobs, dist::Size() > 1 ? static_cast<size_t>(threads) : jobs);
     std::exception_ptr error;
     size_t failed = 0;
     try {

@@ -502,7 +502,8 @@ Json Sweep(const SweepArgs& args) {
   std::vector<double> mine;  // per pair: its index, then its row
   const Clock::time_point runs_start = Clock::now();
   {
-    dist::Dealer dealer(pairs, static_cast<size_t>(threads));
+    // One process takes every pair at once (one parallel_for, no wait between chunks).
+    dist::Dealer dealer(pairs, dist::Size() > 1 ? static_cast<size_t>(threads) : pairs);
     std::exception_ptr error;
     size_t failed = 0;
     try {
