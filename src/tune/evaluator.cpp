@@ -4,9 +4,11 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <map>
 #include <memory>
 
 #include "koopctl/control/factory.hpp"
+#include "koopctl/core/dist.hpp"
 #include "koopctl/core/error.hpp"
 #include "koopctl/koopman/model.hpp"
 #include "koopctl/sim/simulation.hpp"
@@ -45,6 +47,70 @@ std::vector<std::string> Keys(const Json& object) {
   std::vector<std::string> names;
   for (const auto& item : object.items()) names.push_back(item.key());
   return names;
+}
+
+// One scenario's results as doubles, self-delimiting (each vector, string and map led by its
+// size), so that another rank's scenario comes back bit for bit: the cost terms, the metrics and
+// the constraint values.
+void PutVec(std::vector<double>& out, const JointVec& v) {
+  out.push_back(static_cast<double>(v.size()));
+  out.insert(out.end(), v.data(), v.data() + v.size());
+}
+JointVec TakeVec(const double*& at) {
+  JointVec v(static_cast<Eigen::Index>(*at++));
+  for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = *at++;
+  return v;
+}
+void PutMap(std::vector<double>& out, const std::map<double, JointVec>& m) {
+  out.push_back(static_cast<double>(m.size()));
+  for (const auto& [t, v] : m) {
+    out.push_back(t);
+    PutVec(out, v);
+  }
+}
+std::map<double, JointVec> TakeMap(const double*& at) {
+  std::map<double, JointVec> m;
+  for (auto n = static_cast<size_t>(*at++); n > 0; --n) {
+    const double t = *at++;
+    m[t] = TakeVec(at);
+  }
+  return m;
+}
+constexpr JointVec report::Metrics::*kMetricVecs[] = {
+    &report::Metrics::iae, &report::Metrics::ise, &report::Metrics::itae, &report::Metrics::rmse,
+    &report::Metrics::max_abs_error, &report::Metrics::effort, &report::Metrics::max_abs_torque,
+    &report::Metrics::torque_variation, &report::Metrics::saturation_time, &report::Metrics::max_abs_commanded_torque,
+    &report::Metrics::oscillation};
+void PutScenario(std::vector<double>& out, const CostTerms& c, const report::Metrics& m, const std::vector<double>& values) {
+  out.push_back(static_cast<double>(c.status.size()));
+  for (const char ch : c.status) out.push_back(static_cast<double>(static_cast<unsigned char>(ch)));
+  for (const double v : {c.t_end, c.t_final, c.tracking_cost, c.effort_cost, c.variation_cost, c.divergence_cost, c.cost}) {
+    out.push_back(v);
+  }
+  for (const JointVec* v : {&c.tracking, &c.effort, &c.variation}) PutVec(out, *v);
+  for (const auto field : kMetricVecs) PutVec(out, m.*field);
+  out.push_back(m.max_abs_surface ? 1 : 0);
+  if (m.max_abs_surface) PutVec(out, *m.max_abs_surface);
+  PutMap(out, m.error_at);
+  PutMap(out, m.max_abs_error_after);
+  out.push_back(m.duration);
+  out.push_back(static_cast<double>(values.size()));
+  out.insert(out.end(), values.begin(), values.end());
+}
+void TakeScenario(const double*& at, CostTerms& c, report::Metrics& m, std::vector<double>& values) {
+  c.status.assign(static_cast<size_t>(*at++), ' ');
+  for (char& ch : c.status) ch = static_cast<char>(static_cast<unsigned char>(*at++));
+  for (double* v : {&c.t_end, &c.t_final, &c.tracking_cost, &c.effort_cost, &c.variation_cost, &c.divergence_cost, &c.cost}) {
+    *v = *at++;
+  }
+  for (JointVec* v : {&c.tracking, &c.effort, &c.variation}) *v = TakeVec(at);
+  for (const auto field : kMetricVecs) m.*field = TakeVec(at);
+  if (*at++ != 0) m.max_abs_surface = TakeVec(at);
+  m.error_at = TakeMap(at);
+  m.max_abs_error_after = TakeMap(at);
+  m.duration = *at++;
+  values.assign(at + 1, at + 1 + static_cast<std::ptrdiff_t>(*at));
+  at += 1 + static_cast<std::ptrdiff_t>(values.size());
 }
 
 // The tuning block for `controller`: tuning.<controller>, or tuning itself when it holds
@@ -241,48 +307,97 @@ Json TuningProblem::WithValues(const std::vector<double>& values) const {
   return json;
 }
 
-TuningProblem::Evaluation TuningProblem::Evaluate(const std::vector<double>& values) const {
-  const size_t n = built_.size();
-  Evaluation e;
-  e.scenarios.resize(n);
-  e.metrics.resize(n);
-  e.values.resize(n);
-  const auto run = [&](size_t s) {
-    const io::Problem& p = built_[s];
-    std::unique_ptr<control::Controller> controller = p.controllers.front().controller->Clone();
-    SetGains(*controller, values);
-    report::MetricsAccumulator metrics(p.error_times, error_after_);
-    const sim::SimResult r = sim::Simulate(*p.plant, *controller, *p.reference, *p.disturbance, p.initial_state,
-                                           p.simulation, {metrics.AsObserver()});
-    e.metrics[s] = metrics.Result();
-    const bool diverged = r.status != sim::SimStatus::kOk;
-    const Json summary{{"status", sim::ToString(r.status)}, {"t_end", r.t_end}, {"metrics", e.metrics[s].ToJson()}};
-    e.scenarios[s] = EvaluateRunCost(cost_, summary, p.simulation.t_final);
-    for (const Constraint& c : options_.constraints) {
-      double v = c.Value(e.metrics[s], diverged);
-      // A diverged run was not held for the rest of the horizon: count that time as saturated.
-      if (diverged && c.metric == "saturation_time") v += std::max(0.0, p.simulation.t_final - r.t_end);
-      e.values[s].push_back(v);
-    }
-  };
-  if (n == 1) {
-    run(0);
-  } else {
-    tbb::this_task_arena::isolate([&] { tbb::parallel_for(size_t{0}, n, run); });
+// Scenario s at `values`, into its own slots of e.
+void TuningProblem::RunScenario(size_t s, const std::vector<double>& values, Evaluation& e) const {
+  const io::Problem& p = built_[s];
+  std::unique_ptr<control::Controller> controller = p.controllers.front().controller->Clone();
+  SetGains(*controller, values);
+  report::MetricsAccumulator metrics(p.error_times, error_after_);
+  const sim::SimResult r = sim::Simulate(*p.plant, *controller, *p.reference, *p.disturbance, p.initial_state,
+                                         p.simulation, {metrics.AsObserver()});
+  e.metrics[s] = metrics.Result();
+  const bool diverged = r.status != sim::SimStatus::kOk;
+  const Json summary{{"status", sim::ToString(r.status)}, {"t_end", r.t_end}, {"metrics", e.metrics[s].ToJson()}};
+  e.scenarios[s] = EvaluateRunCost(cost_, summary, p.simulation.t_final);
+  e.values[s].clear();
+  for (const Constraint& c : options_.constraints) {
+    double v = c.Value(e.metrics[s], diverged);
+    // A diverged run was not held for the rest of the horizon: count that time as saturated.
+    if (diverged && c.metric == "saturation_time") v += std::max(0.0, p.simulation.t_final - r.t_end);
+    e.values[s].push_back(v);
   }
-  // Serial reductions in scenario order: the same bits for every thread count.
+}
+
+// Serial reductions in scenario order: the same bits for every thread and rank count.
+void TuningProblem::Reduce(Evaluation& e) const {
+  const size_t n = built_.size();
   std::vector<double> costs(n), weights(n);
   for (size_t s = 0; s < n; ++s) {
     costs[s] = e.scenarios[s].cost;
     weights[s] = scenarios()[s].weight;
   }
   e.cost = options_.aggregate.Combine(costs, weights);
+  e.g.clear();
   for (size_t i = 0; i < options_.constraints.size(); ++i) {
     double worst = e.values[0][i];
     for (size_t s = 1; s < n; ++s) worst = std::max(worst, e.values[s][i]);
     e.g.push_back(worst - options_.constraints[i].max);
   }
+}
+
+TuningProblem::Evaluation TuningProblem::Evaluate(const std::vector<double>& values) const {
+  const size_t n = built_.size();
+  Evaluation e;
+  e.scenarios.resize(n);
+  e.metrics.resize(n);
+  e.values.resize(n);
+  const auto run = [&](size_t s) { RunScenario(s, values, e); };
+  if (n == 1) {
+    run(0);
+  } else {
+    tbb::this_task_arena::isolate([&] { tbb::parallel_for(size_t{0}, n, run); });
+  }
+  Reduce(e);
   return e;
+}
+
+// Scenario s on rank s % ranks; every scenario's whole result gathered (to every rank, or to rank
+// 0 alone), then the reduction of Evaluate.
+TuningProblem::Evaluation TuningProblem::EvaluateSpread(const std::vector<double>& values, bool to_all) const {
+  const size_t ranks = static_cast<size_t>(dist::Size()), rank = static_cast<size_t>(dist::Rank());
+  const size_t n = built_.size();
+  Evaluation e;
+  e.scenarios.resize(n);
+  e.metrics.resize(n);
+  e.values.resize(n);
+  std::vector<size_t> mine;
+  for (size_t s = rank; s < n; s += ranks) mine.push_back(s);
+  std::vector<double> local;
+  dist::Checked([&] {
+    tbb::this_task_arena::isolate(
+        [&] { tbb::parallel_for(size_t{0}, mine.size(), [&](size_t k) { RunScenario(mine[k], values, e); }); });
+    for (const size_t s : mine) PutScenario(local, e.scenarios[s], e.metrics[s], e.values[s]);
+  });
+  // Rank 0's scenarios, then rank 1's, ...
+  const std::vector<double> all = to_all ? dist::GatherToAll(local) : dist::GatherToRoot(local);
+  if (!to_all && !dist::IsRoot()) return e;
+  const double* at = all.data();
+  for (size_t r = 0; r < ranks; ++r) {
+    for (size_t s = r; s < n; s += ranks) TakeScenario(at, e.scenarios[s], e.metrics[s], e.values[s]);
+  }
+  KOOPCTL_DEMAND(at == all.data() + all.size());
+  Reduce(e);
+  return e;
+}
+
+Point TuningProblem::EvaluatePoint(const std::vector<double>& values) const {
+  if (dist::Size() == 1) return Evaluate(values).AsPoint();
+  return EvaluateSpread(values, true).AsPoint();
+}
+
+TuningProblem::Evaluation TuningProblem::EvaluateOnRoot(const std::vector<double>& values) const {
+  if (dist::Size() == 1) return Evaluate(values);
+  return EvaluateSpread(values, false);
 }
 
 }  // namespace koopctl::tune
