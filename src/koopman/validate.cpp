@@ -58,7 +58,9 @@ ValidationResult Validate(const KoopmanModel& model, const Trajectories& data, c
   // and split over MPI ranks (a block of episodes per rank; the partials gathered in episode order).
   const size_t H = horizons.size();
   const size_t width = H * n + H + 2 * n + 1;  // per horizon Σ|e|² and windows; Σx, Σx², samples
-  const auto [first, last] = distributed ? dist::MyBlock(states.size()) : std::pair<size_t, size_t>{0, states.size()};
+  // Not a structured binding: the lambda below captures them (C++20 allows it; clang 14 does not).
+  const std::pair<size_t, size_t> block = distributed ? dist::MyBlock(states.size()) : std::pair<size_t, size_t>{0, states.size()};
+  const size_t first = block.first, last = block.second;
   std::vector<double> partial((last - first) * width, 0.0);
   const auto predict = [&] {
     VectorX x_aug(model.augmented_dim());
